@@ -1,0 +1,140 @@
+"""BaseTaskCfg and BaseTaskCfgPPO: the sections every task config has, with legged_gym's nesting idiom."""
+from grasp_gym.envs.base.base_config import BaseConfig
+
+
+class BaseTaskCfg(BaseConfig):
+    """Environment config: subclass it and override nested sections (class env(BaseTaskCfg.env): ...)."""
+
+    class env:
+        num_envs = 8192
+        num_observations = 18  # size of the "policy" group; checked against the built observation
+        num_privileged_obs = None  # size of the "critic" group; None = same terms as the policy
+        num_actions = 7
+        episode_length_s = 10.0  # s; max_episode_length = ceil(episode_length_s / (sim.dt * sim.decimation))
+        env_spacing = 1.5  # m between worlds when rendering several (physics worlds never interact)
+        send_timeouts = True  # extras["time_outs"] for value bootstrapping on time-outs
+        cpu_num_envs = 64  # num_envs used when no CUDA device is present and --num_envs is not given
+
+    class sim:
+        dt = 0.005  # s, physics timestep
+        decimation = 4  # physics steps per policy decision
+        integrator = "implicitfast"
+        solver = "newton"
+        iterations = 4
+        ls_iterations = 8
+        nconmax = 24  # contacts per world (mujoco_warp allocates nconmax * nworld)
+        njmax = 96  # constraint rows per world
+        use_cuda_graph = True  # capture the decimated physics step as one CUDA graph
+        gravity = [0.0, 0.0, -9.81]  # m/s^2
+
+    class asset:
+        file = "{GRASP_GYM_ROOT_DIR}/resources/robots/franka/grasp_scene.xml"
+
+    class init_state:
+        default_joint_angles = {}  # joint name -> rad (or m for slide joints)
+        joint_noise = 0.0  # rad, uniform noise added to the default joint angles at reset
+
+    class control:
+        mode = "joint"
+        action_scale = 1.0
+        clip_actions = 1.0
+
+    class domain_rand:
+        randomize_friction = False
+        friction_range = [0.8, 1.2]
+
+    class rewards:
+        class scales:
+            pass
+
+        only_positive_rewards = False
+
+    class curriculum:
+        enabled = False
+        stages = []  # [{"until_step": int | None, "weights": {term: weight}}], in order
+        blend_steps = 0  # env steps of linear blending across each stage switch (0 = jump)
+
+        class dead_zone:
+            enabled = False
+            near = 0.05  # m: the episode's minimum d_mid must go below this first
+            rise = 0.03  # m: d_mid rising more than this above the minimum enters the dead zone
+            margin = 0.01  # m: leaving early once d_mid < minimum + margin
+            hold_steps = 50  # env steps the dead zone lasts at most
+            align_gain = 1.5  # multiplies the alignment groups' weights inside the dead zone
+            grasp_gain = 0.5  # multiplies the grasp groups' weights inside the dead zone
+            align_terms = ["prox_align", "grip_geom"]
+            grasp_terms = ["task", "pose"]
+
+    class normalization:
+        class obs_scales:
+            pass
+
+        clip_observations = 100.0
+        minmax = False  # map every observation to [0, 1] with the bounds below (needed by LCC encoding)
+        minmax_bounds = {}  # term -> (low, high), per entry or broadcast
+
+    class noise:
+        add_noise = False
+        noise_level = 1.0
+
+        class noise_scales:
+            pass
+
+    class viewer:
+        camera = "overview"
+        width = 640
+        height = 480
+
+
+class BaseTaskCfgPPO(BaseConfig):
+    """Train config: the fields that become rsl-rl-lib 5's OnPolicyRunner dict (see to_rsl_rl_dict)."""
+
+    seed = 1
+    runner_class_name = "grasp_gym.utils.runner:GraspGymRunner"
+
+    class actor:
+        class_name = "MLPModel"
+        hidden_dims = [256]
+        activation = "relu"
+        obs_normalization = True
+
+        class distribution_cfg:
+            class_name = "GaussianDistribution"
+            init_std = 1.0
+            std_type = "scalar"
+
+    class critic:
+        class_name = "MLPModel"
+        hidden_dims = [256]
+        activation = "relu"
+        obs_normalization = True
+
+    class algorithm:
+        class_name = "PPO"
+        value_loss_coef = 1.0
+        use_clipped_value_loss = True
+        clip_param = 0.2
+        entropy_coef = 0.005
+        num_learning_epochs = 5
+        num_mini_batches = 4
+        learning_rate = 1.0e-3
+        schedule = "adaptive"
+        gamma = 0.99
+        lam = 0.95
+        desired_kl = 0.01
+        max_grad_norm = 1.0
+
+    class runner:
+        num_steps_per_env = 24
+        max_iterations = 1500
+        save_interval = 50
+        obs_groups = {"actor": ["policy"], "critic": ["critic"]}
+        logger = "tensorboard"
+        check_for_nan = True
+        torch_compile_mode = None
+        experiment_name = "default"
+        run_name = ""
+        resume = False
+        load_run = -1  # -1 = last run
+        checkpoint = -1  # -1 = last saved model
+        resume_path = None  # filled by the registry
