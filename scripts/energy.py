@@ -1,0 +1,102 @@
+"""Energy estimates of the spiking and the ANN policy.
+
+  python scripts/energy.py --paper               # the paper's table from its own inputs + the SOP convention
+  python scripts/energy.py --paper --json out.json
+
+Modes are a mutually exclusive group; a mode is a function run_<mode>(args) -> dict registered in MODES, so a
+measuring mode (e.g. --task NAME [--load_run ...] on trained checkpoints) is added beside --paper.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # run from a checkout
+
+from grasp_gym import energy as E  # noqa: E402
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are a single line on stderr (exit 2)."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Command-line interface: one mode flag plus shared options."""
+    p = _Parser(prog="energy.py", description="Theoretical inference energy of the SNN and ANN policies.")
+    modes = p.add_mutually_exclusive_group()
+    modes.add_argument("--paper", action="store_true", help="reproduce the paper's table from its own inputs")
+    p.add_argument("--t_snn", type=int, default=8,
+                   help="SNN timesteps per decision for the SOP convention (assumed; the paper gives none)")
+    p.add_argument("--alpha_m", type=float, default=E.ALPHA_M_PJ, help="energy of a multiplication (pJ)")
+    p.add_argument("--alpha_a", type=float, default=E.ALPHA_A_PJ, help="energy of an addition (pJ)")
+    p.add_argument("--json", metavar="PATH", default=None, help="also write the tables as JSON to PATH")
+    return p
+
+
+def run_paper(args) -> dict:
+    """Print the paper's table (its convention) and the same inputs under the SOP convention."""
+    snn_in, ann_in = E.paper_inputs(args.alpha_m, args.alpha_a)
+    paper_rows = [E.snn_energy(snn_in), E.ann_energy(ann_in)]
+    print("## Paper convention (Eq. snn_energy / ann_energy), paper's inputs\n")
+    print(E.energy_table_markdown(paper_rows))
+    s, a = paper_rows
+    print(f"\nE_SNN = {s.total_mj:.2f} mJ, E_ANN = {a.total_mj:.2f} mJ, "
+          f"saving = {100 * E.energy_saving(s.total_mj, a.total_mj):.2f} %")
+
+    # SOP: the paper's r is "fired at least once in the sample"; the SOP needs a per-step rate, which lies
+    # between r / T_snn (every firing neuron fires exactly once) and r (it fires at every step)
+    t, sizes = args.t_snn, (snn_in.N0, snn_in.N1, snn_in.N2)
+    dims = dict(B=snn_in.B, T=snn_in.T, alpha_m=args.alpha_m, alpha_a=args.alpha_a)
+    r = snn_in.r1
+    sop_rows = [
+        E.sop_snn_energy(t, sizes, (r,), encoding="direct", label=f"direct, rate/step={r:g}", **dims),
+        E.sop_ann_energy(sizes, label="dense", **dims),
+        E.sop_ann_energy(sizes, (ann_in.r1, ann_in.r2), sparsity_aware=True,
+                         label=f"sparsity-aware r_in={ann_in.r1:g}, r_out={ann_in.r2:g}", **dims),
+        E.sop_snn_energy(t, sizes, (r / t,), encoding="direct", label=f"direct, rate/step={r:g}/T_snn", **dims),
+        E.sop_snn_energy(t, sizes, (r,), encoding="direct", leak=True, label=f"direct, rate/step={r:g}, leak",
+                         **dims),
+        E.sop_snn_energy(t, sizes, (r,), encoding="lcc", label=f"LCC as real input, rate/step={r:g}", **dims),
+        E.sop_snn_energy(t, sizes, (r,), encoding="lcc", lcc_binary_input=True,
+                         label=f"LCC as binary spikes, rate/step={r:g}", **dims),
+    ]
+    print(f"\n## SOP convention, same inputs, T_snn = {t} (ASSUMED: the paper does not state T_snn)\n")
+    print(E.energy_table_markdown(sop_rows))
+    print("\nSaving of each SNN row (SOP) vs the dense / sparsity-aware ANN:")
+    for row in sop_rows:
+        if row.model == "SNN":
+            dense, sparse = (100 * E.energy_saving(row.total_mj, ann.total_mj) for ann in sop_rows[1:3])
+            print(f"  {row.label}: {dense:.1f} % / {sparse:.1f} %")
+    return {"paper": E.energy_table_dict(paper_rows), "sop": {"T_snn_assumed": t, **E.energy_table_dict(sop_rows)}}
+
+
+MODES = {"paper": run_paper}
+
+
+def main(argv=None) -> int:
+    """Parse arguments, run the selected mode, optionally dump JSON; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    mode = next((m for m in MODES if getattr(args, m, None)), None)
+    if mode is None:
+        parser.print_usage(sys.stderr)
+        return 2
+    if args.t_snn < 1:
+        parser.error(f"--t_snn must be >= 1, got {args.t_snn}")
+    try:
+        out = MODES[mode](args)
+    except ValueError as exc:  # bad numeric options surface from grasp_gym.energy as ValueError
+        parser.error(str(exc))
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(out, f, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
