@@ -14,6 +14,7 @@ class BaseTaskCfg(BaseConfig):
         env_spacing = 1.5  # m between worlds when rendering several (physics worlds never interact)
         send_timeouts = True  # extras["time_outs"] for value bootstrapping on time-outs
         cpu_num_envs = 64  # num_envs used when no CUDA device is present and --num_envs is not given
+        log_interval = 24  # env steps between episode-statistics entries in extras["episode"]
 
     class sim:
         dt = 0.005  # s, physics timestep
@@ -26,6 +27,7 @@ class BaseTaskCfg(BaseConfig):
         njmax = 96  # constraint rows per world
         use_cuda_graph = True  # capture the decimated physics step as one CUDA graph
         gravity = [0.0, 0.0, -9.81]  # m/s^2
+        overflow_check_interval = 100  # env steps between contact-capacity checks (one host sync each)
 
     class asset:
         file = "{GRASP_GYM_ROOT_DIR}/resources/robots/franka/grasp_scene.xml"
@@ -64,6 +66,10 @@ class BaseTaskCfg(BaseConfig):
             grasp_gain = 0.5  # multiplies the grasp groups' weights inside the dead zone
             align_terms = ["prox_align", "grip_geom"]
             grasp_terms = ["task", "pose"]
+
+    class observations:
+        policy = []  # term names, concatenated in this order into the "policy" group
+        critic = []  # the "critic" group (privileged terms allowed); empty = the policy terms
 
     class normalization:
         class obs_scales:

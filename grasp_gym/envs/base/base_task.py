@@ -1,0 +1,224 @@
+"""BaseTask: an rsl-rl VecEnv over one batched MuJoCo Warp simulation, with legged_gym's step skeleton."""
+from __future__ import annotations
+
+import math
+
+import torch
+from rsl_rl.env import VecEnv
+from tensordict import TensorDict
+
+from grasp_gym import GRASP_GYM_ROOT_DIR
+from grasp_gym.envs.base.base_config import public_fields
+from grasp_gym.envs.base.episode_stats import EpisodeStats
+from grasp_gym.envs.base.observations import ObservationBuilder
+from grasp_gym.sim import WarpSim, load_mj_model
+
+
+class BaseTask(VecEnv):
+    """Buffers, decimated stepping, masked resets, reward discovery by name and observation groups.
+
+    Subclasses implement the hooks: _pre_physics_step (actions -> sim.ctrl), _compute_derived (geometry
+    shared by rewards and observations), _termination, _sample_reset_state, _observation_terms and
+    _reward_<name> methods for every non-zero entry of cfg.rewards.scales.
+    """
+
+    def __init__(self, cfg, sim_device: str = "cpu", headless: bool = True) -> None:
+        if cfg.env.num_envs < 1:
+            raise ValueError(f"num_envs must be a positive integer, got {cfg.env.num_envs}")
+        self.cfg = cfg
+        self.headless = headless
+        self.device = torch.device(sim_device)
+        self.num_envs = int(cfg.env.num_envs)
+        self.num_actions = int(cfg.env.num_actions)
+        self.dt = cfg.sim.dt * cfg.sim.decimation  # s per policy decision
+        self.max_episode_length_s = cfg.env.episode_length_s
+        self.max_episode_length = int(math.ceil(self.max_episode_length_s / self.dt))
+        self.common_step_counter = 0
+
+        xml = cfg.asset.file.format(GRASP_GYM_ROOT_DIR=GRASP_GYM_ROOT_DIR)
+        self.mj_model = load_mj_model(xml, cfg.sim)
+        self.sim = WarpSim(self.mj_model, self.num_envs, sim_device, cfg.sim)
+
+        n, dev = self.num_envs, self.device
+        self.actions = torch.zeros(n, self.num_actions, device=dev)
+        self.rew_buf = torch.zeros(n, device=dev)
+        self.reset_buf = torch.ones(n, dtype=torch.bool, device=dev)
+        self.time_out_buf = torch.zeros(n, dtype=torch.bool, device=dev)
+        self.episode_length_buf = torch.zeros(n, dtype=torch.long, device=dev)
+        self.nonfinite_buf = torch.zeros(n, dtype=torch.bool, device=dev)
+        self._overflow_seen = torch.zeros(n, dtype=torch.bool, device=dev)
+        self.extras: dict = {}
+
+        self._init_buffers()
+        self._prepare_reward_function()
+        self.curriculum = self._init_curriculum()
+        self.obs_builder = ObservationBuilder(cfg, dev)
+        self.episode_stats = EpisodeStats(
+            list(self.reward_scales) + self._episode_metric_names(), n, dev, cfg.env.log_interval
+        )
+        self.reset()
+        self.num_obs = self.obs_buf["policy"].shape[1]
+        if cfg.env.num_observations is not None and self.num_obs != cfg.env.num_observations:
+            raise ValueError(
+                f"env.num_observations={cfg.env.num_observations} but the policy terms "
+                f"{cfg.observations.policy} make {self.num_obs} entries"
+            )
+
+    # ------------------------------------------------------------------ rsl-rl VecEnv
+    def get_observations(self) -> TensorDict:
+        """Current observation groups ("policy", "critic") as a TensorDict."""
+        return self.obs_buf
+
+    def step(self, actions: torch.Tensor):
+        """Apply actions, advance decimation physics steps and return (obs, rewards, dones, extras)."""
+        clip = self.cfg.control.clip_actions
+        self.actions = torch.clamp(actions.to(self.device), -clip, clip)
+        self._pre_physics_step(self.actions)
+        self.sim.step()
+        self.post_physics_step()
+        return self.obs_buf, self.rew_buf, self.reset_buf.long(), self.extras
+
+    def reset(self) -> TensorDict:
+        """Reset every world and return the observations."""
+        self.reset_envs(torch.ones(self.num_envs, dtype=torch.bool, device=self.device))
+        self._compute_derived()
+        self.obs_buf = self.compute_observations()
+        return self.obs_buf
+
+    # ------------------------------------------------------------------ step skeleton
+    def post_physics_step(self) -> None:
+        """Counters -> derived quantities -> curriculum -> termination -> reward -> reset -> observations."""
+        self.episode_length_buf += 1
+        self.common_step_counter += 1
+        self.nonfinite_buf = self._nonfinite_worlds()
+        self._overflow_seen |= self.sim.capacity_overflow()
+        self._compute_derived()
+        self._update_curriculum()
+        self.check_termination()
+        self.compute_reward()
+        self.episode_stats.accumulate_metrics(self._episode_metrics())
+        self.extras = {"time_outs": self.time_out_buf.clone()}
+        self.episode_stats.finish(self.reset_buf, self.nonfinite_buf)
+        if self.common_step_counter % self.cfg.sim.overflow_check_interval == 0:
+            self._check_contact_capacity()
+        self.reset_envs(self.reset_buf)
+        self._compute_derived()
+        self.obs_buf = self.compute_observations()
+        self.extras["episode"] = self.episode_stats.log_dict(self.common_step_counter, self._step_log())
+        self.extras["log"] = self.extras["episode"]
+
+    def check_termination(self) -> None:
+        """Time-outs, task terminations and non-finite worlds set reset_buf."""
+        self.time_out_buf = self.episode_length_buf >= self.max_episode_length
+        self.reset_buf = self.time_out_buf | self._termination() | self.nonfinite_buf
+
+    def compute_reward(self) -> None:
+        """Sum of _reward_<name>() x scale x curriculum weight; per-term episode sums are kept."""
+        self.rew_buf.zero_()
+        weights = self.curriculum.weights if self.curriculum is not None else {}
+        for name, scale in self.reward_scales.items():
+            term = self.reward_functions[name]() * scale
+            if name in weights:
+                term = term * weights[name]
+            term = torch.nan_to_num(term, nan=0.0, posinf=0.0, neginf=0.0)
+            self.rew_buf += term
+            self.episode_stats.add(name, term)
+        if self.cfg.rewards.only_positive_rewards:
+            self.rew_buf.clamp_(min=0.0)
+
+    def compute_observations(self) -> TensorDict:
+        """Observation groups from the task's named terms (scales, noise, min-max, clipping from the config)."""
+        return self.obs_builder.build(self._observation_terms(), self.num_envs)
+
+    def reset_idx(self, env_ids: torch.Tensor) -> None:
+        """Reset the listed envs (legged_gym signature); the step path itself uses masks."""
+        mask = torch.zeros(self.num_envs, dtype=torch.bool, device=self.device)
+        mask[env_ids] = True
+        self.reset_envs(mask)
+
+    def reset_envs(self, mask: torch.Tensor) -> None:
+        """Masked reset: sample new states for the envs in mask and write them into the simulation."""
+        qpos, qvel, ctrl = self._sample_reset_state(mask)
+        self.sim.reset_worlds(mask, qpos, qvel, ctrl)
+        self.episode_length_buf.masked_fill_(mask, 0)
+        self._overflow_seen.masked_fill_(mask, False)
+        if self.curriculum is not None:
+            self.curriculum.reset_mask(mask)
+        self._on_reset(mask)
+
+    def _nonfinite_worlds(self) -> torch.Tensor:
+        """Per-world bool: the state went NaN/inf (reset alone, counted in the log)."""
+        q, v = self.sim.qpos, self.sim.qvel
+        return ~(torch.isfinite(q).all(dim=1) & torch.isfinite(v).all(dim=1))
+
+    def _check_contact_capacity(self) -> None:
+        """Raise a clear error if any world dropped contacts since its reset (one host sync per interval)."""
+        self.sim.check_capacity(self._overflow_seen)
+
+    # ------------------------------------------------------------------ rewards
+    def _prepare_reward_function(self) -> None:
+        """Find a _reward_<name> method for every non-zero scale (legged_gym's discovery by name)."""
+        scales = public_fields(self.cfg.rewards.scales)
+        self.reward_scales = {k: float(v) for k, v in scales.items() if v != 0}
+        self.reward_functions = {}
+        for name in self.reward_scales:
+            fn = getattr(self, f"_reward_{name}", None)
+            if fn is None:
+                raise AttributeError(f"rewards.scales.{name} is non-zero but {type(self).__name__} has no _reward_{name}")
+            self.reward_functions[name] = fn
+
+    # ------------------------------------------------------------------ checkpoint state
+    def state_dict(self) -> dict:
+        """Env state that must survive a resume (step counter, curriculum)."""
+        state = {"common_step_counter": self.common_step_counter}
+        if self.curriculum is not None:
+            state["curriculum"] = self.curriculum.state_dict()
+        return state
+
+    def load_state_dict(self, state: dict) -> None:
+        """Restore what state_dict saved."""
+        self.common_step_counter = int(state.get("common_step_counter", 0))
+        if self.curriculum is not None and "curriculum" in state:
+            self.curriculum.load_state_dict(state["curriculum"])
+
+    # ------------------------------------------------------------------ hooks for tasks
+    def _init_buffers(self) -> None:
+        """Task buffers (ids, defaults); called before the first reset."""
+
+    def _init_curriculum(self):
+        """Return a curriculum object (weights, step, reset_mask, state_dict) or None."""
+        return None
+
+    def _update_curriculum(self) -> None:
+        """Advance the curriculum before the reward is computed."""
+
+    def _pre_physics_step(self, actions: torch.Tensor) -> None:
+        raise NotImplementedError(f"{type(self).__name__} must write actions into self.sim.ctrl")
+
+    def _compute_derived(self) -> None:
+        """Derived quantities (poses, distances, contacts) shared by rewards and observations."""
+
+    def _termination(self) -> torch.Tensor:
+        """Task terminations besides time-out (per-env bool)."""
+        return torch.zeros(self.num_envs, dtype=torch.bool, device=self.device)
+
+    def _sample_reset_state(self, mask: torch.Tensor):
+        raise NotImplementedError(f"{type(self).__name__} must sample (qpos, qvel, ctrl) for resets")
+
+    def _on_reset(self, mask: torch.Tensor) -> None:
+        """Clear task buffers of the envs in mask."""
+
+    def _observation_terms(self) -> dict:
+        raise NotImplementedError(f"{type(self).__name__} must return its observation terms")
+
+    def _episode_metric_names(self) -> list:
+        """Names of per-episode metrics besides reward terms (e.g. success flags)."""
+        return []
+
+    def _episode_metrics(self) -> dict:
+        """Per-env values this step for the metrics in _episode_metric_names (max over the episode)."""
+        return {}
+
+    def _step_log(self) -> dict:
+        """Per-step scalars for extras['log'] (curriculum weights, rates)."""
+        return {}

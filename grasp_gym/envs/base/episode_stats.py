@@ -1,0 +1,55 @@
+"""EpisodeStats: per-env episode sums and flags, averaged over the episodes that end in a log window."""
+from __future__ import annotations
+
+import torch
+
+
+class EpisodeStats:
+    """Device-side episode bookkeeping with no host sync; emits window means every log_interval steps."""
+
+    def __init__(self, names: list, num_envs: int, device: torch.device, log_interval: int) -> None:
+        self.names = list(names)
+        self.log_interval = max(int(log_interval), 1)
+        z = lambda: torch.zeros(num_envs, device=device)  # noqa: E731
+        self.running = {k: z() for k in self.names}
+        self.window = {k: torch.zeros((), device=device) for k in self.names}
+        self.last = {k: torch.zeros((), device=device) for k in self.names}
+        self.window_episodes = torch.zeros((), device=device)
+        self.window_nonfinite = torch.zeros((), device=device)
+
+    def add(self, name: str, value: torch.Tensor) -> None:
+        """Add a per-env value (a reward term) to its running episode sum."""
+        self.running[name] += value
+
+    def accumulate_metrics(self, metrics: dict) -> None:
+        """Keep the per-env episode maximum of each metric (flags: reached at least once)."""
+        for name, value in metrics.items():
+            torch.maximum(self.running[name], value.float(), out=self.running[name])
+
+    def finish(self, done: torch.Tensor, nonfinite: torch.Tensor) -> None:
+        """Move the episodes ending now (done mask) into the window and clear their running values."""
+        d = done.float()
+        for name, run in self.running.items():
+            self.window[name] += (run * d).sum()
+            run.mul_(1.0 - d)
+        self.window_episodes += d.sum()
+        self.window_nonfinite += nonfinite.float().sum()
+
+    def log_dict(self, step: int, step_log: dict) -> dict:
+        """Every log_interval steps: window means (last value where no episode ended) plus step_log."""
+        if step % self.log_interval != 0:
+            return {}
+        count = self.window_episodes.clamp(min=1.0)
+        has = self.window_episodes > 0
+        out = {}
+        for name in self.names:
+            mean = torch.where(has, self.window[name] / count, self.last[name])
+            self.last[name] = mean
+            out[name if name.startswith(("rew_", "Success/", "Episode/")) else f"rew_{name}"] = mean
+            self.window[name].zero_()
+        out["Sim/nonfinite_resets"] = self.window_nonfinite.clone()
+        out["Episode/finished"] = self.window_episodes.clone()
+        self.window_episodes.zero_()
+        self.window_nonfinite.zero_()
+        out.update(step_log)
+        return out

@@ -1,0 +1,187 @@
+"""WarpSim: one MuJoCo Warp Model/Data for all worlds, zero-copy torch views, captured physics, masked reset."""
+from __future__ import annotations
+
+import warnings
+
+import mujoco
+import mujoco_warp as mjw
+import numpy as np
+import torch
+import warp as wp
+
+from grasp_gym.sim.contacts import ContactCapacityError, overflow_message
+
+wp.config.quiet = True
+
+_INTEGRATORS = {
+    "euler": mujoco.mjtIntegrator.mjINT_EULER,
+    "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+    "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
+}
+_SOLVERS = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL_CG}
+# Overflow bits that mean lost contacts or constraints (solver iteration limits are not errors).
+_CAPACITY_BITS = int(
+    mjw.OverflowType.NEFC
+    | mjw.OverflowType.NJMAX_NNZ
+    | mjw.OverflowType.BROADPHASE
+    | mjw.OverflowType.NARROWPHASE
+    | mjw.OverflowType.CCD
+) if hasattr(mjw, "OverflowType") else 0
+
+
+def load_mj_model(xml_path: str, sim_cfg) -> mujoco.MjModel:
+    """Load an MJCF and apply the solver settings of a config's sim section (dt in s)."""
+    mjm = mujoco.MjModel.from_xml_path(xml_path)
+    mjm.opt.timestep = sim_cfg.dt
+    mjm.opt.integrator = _INTEGRATORS[sim_cfg.integrator]
+    mjm.opt.solver = _SOLVERS[sim_cfg.solver]
+    mjm.opt.iterations = sim_cfg.iterations
+    mjm.opt.ls_iterations = sim_cfg.ls_iterations
+    mjm.opt.gravity[:] = sim_cfg.gravity
+    return mjm
+
+
+class WarpSim:
+    """Batched MuJoCo Warp simulation of num_worlds copies of one scene on a torch device."""
+
+    def __init__(self, mjm: mujoco.MjModel, num_worlds: int, device: str, sim_cfg) -> None:
+        self.mjm = mjm
+        self.num_worlds = num_worlds
+        self.decimation = sim_cfg.decimation
+        self.nconmax, self.njmax = sim_cfg.nconmax, sim_cfg.njmax
+        self.torch_device = torch.device(device)
+        self.wp_device = wp.get_device("cpu" if self.torch_device.type == "cpu" else f"cuda:{self.torch_device.index or 0}")
+        self.is_cuda = self.wp_device.is_cuda
+        with wp.ScopedDevice(self.wp_device):
+            self.model = mjw.put_model(mjm)
+            self.data = mjw.make_data(mjm, nworld=num_worlds, nconmax=self.nconmax, njmax=self.njmax)
+        if self.is_cuda:
+            # torch and warp share warp's stream, so ctrl writes and the captured graph are ordered
+            self._stream = wp.get_stream(self.wp_device)
+            torch.cuda.set_stream(wp.stream_to_torch(self._stream))
+        self._reset_mask = torch.zeros(num_worlds, dtype=torch.bool, device=self.torch_device)
+        self._reset_mask_wp = wp.from_torch(self._reset_mask, dtype=wp.bool)
+        self._make_views()
+        self.physics_graph = None
+        self.kinematics_graph = None
+        if self.is_cuda and sim_cfg.use_cuda_graph:
+            self._capture_graphs()
+
+    def _make_views(self) -> None:
+        """Zero-copy torch views of the warp arrays that the task reads or writes."""
+        d = self.data
+        t = wp.to_torch
+        self.qpos, self.qvel, self.ctrl = t(d.qpos), t(d.qvel), t(d.ctrl)
+        self.qacc_warmstart = t(d.qacc_warmstart)
+        self.xpos, self.xquat, self.xmat = t(d.xpos), t(d.xquat), t(d.xmat)
+        self.site_xpos, self.site_xmat = t(d.site_xpos), t(d.site_xmat)
+        self.xanchor, self.xaxis = t(d.xanchor), t(d.xaxis)
+        self.overflow = t(d.overflow)
+        self.nacon = t(d.nacon)
+        self.contact_geom = t(d.contact.geom)
+        self.contact_dist = t(d.contact.dist)
+        self.contact_worldid = t(d.contact.worldid)
+        self.naconmax = self.contact_dist.shape[0]
+
+    def _physics(self) -> None:
+        for _ in range(self.decimation):
+            mjw.step(self.model, self.data)
+        # poses after step are pre-integration: recompute them for observations and rewards
+        mjw.kinematics(self.model, self.data)
+
+    def _kinematics(self) -> None:
+        mjw.kinematics(self.model, self.data)
+
+    def _capture_graphs(self) -> None:
+        """Capture the decimated physics step and the kinematics pass as CUDA graphs (fallback: eager)."""
+        if not wp.is_mempool_enabled(self.wp_device):
+            warnings.warn("warp memory pool is off on this device: CUDA graphs disabled, running eagerly")
+            return
+        with wp.ScopedDevice(self.wp_device), wp.ScopedStream(self._stream):
+            qpos, qvel = self.qpos.clone(), self.qvel.clone()
+            self._physics()  # compile every kernel outside the capture
+            try:
+                with wp.ScopedCapture() as cap:
+                    self._physics()
+                self.physics_graph = cap.graph
+                with wp.ScopedCapture() as cap:
+                    self._kinematics()
+                self.kinematics_graph = cap.graph
+            except Exception as err:  # noqa: BLE001 - any capture failure falls back to eager launches
+                warnings.warn(f"CUDA graph capture failed ({err}); running physics eagerly")
+                self.physics_graph = self.kinematics_graph = None
+            self.qpos.copy_(qpos)
+            self.qvel.copy_(qvel)
+
+    def step(self) -> None:
+        """Advance every world by decimation physics steps, then update kinematics."""
+        with wp.ScopedDevice(self.wp_device):
+            if self.physics_graph is not None:
+                wp.capture_launch(self.physics_graph, stream=self._stream)
+            else:
+                self._physics()
+
+    def forward_kinematics(self) -> None:
+        """Recompute body/site poses from qpos in every world."""
+        with wp.ScopedDevice(self.wp_device):
+            if self.kinematics_graph is not None:
+                wp.capture_launch(self.kinematics_graph, stream=self._stream)
+            else:
+                self._kinematics()
+
+    def reset_worlds(self, mask: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor, ctrl: torch.Tensor) -> None:
+        """Reset the worlds where mask is True to the given state (full-batch tensors; others untouched)."""
+        self._reset_mask.copy_(mask)
+        with wp.ScopedDevice(self.wp_device):
+            mjw.reset_data(self.model, self.data, self._reset_mask_wp)
+        m = mask.unsqueeze(-1)
+        self.qpos.copy_(torch.where(m, qpos, self.qpos))
+        self.qvel.copy_(torch.where(m, qvel, self.qvel))
+        self.ctrl.copy_(torch.where(m, ctrl, self.ctrl))
+        self.forward_kinematics()
+
+    def set_state(self, qpos: torch.Tensor, qvel: torch.Tensor | None = None) -> None:
+        """Overwrite qpos (and qvel) of every world and recompute kinematics (tests, scripted states)."""
+        self.qpos.copy_(qpos)
+        if qvel is not None:
+            self.qvel.copy_(qvel)
+        self.forward_kinematics()
+
+    def capacity_overflow(self) -> torch.Tensor:
+        """Per-world bool: contacts or constraints were dropped since that world's last reset."""
+        return (self.overflow & _CAPACITY_BITS) != 0
+
+    def check_capacity(self, seen: torch.Tensor | None = None) -> None:
+        """Raise ContactCapacityError if any world overflowed nconmax/njmax (one host sync)."""
+        over = self.capacity_overflow() if seen is None else self.capacity_overflow() | seen
+        nacon = int(self.nacon[0].item())
+        if bool(over.any().item()) or nacon > self.naconmax:
+            nefc = wp.to_torch(self.data.nefc)
+            raise ContactCapacityError(
+                overflow_message(self.nconmax, self.njmax, self.num_worlds, nacon, int(nefc.max().item()))
+            )
+
+    def pair_contact(self, geom_a: int, geom_b: int, max_dist: float = 0.0) -> torch.Tensor:
+        """Per-world bool: a contact between geoms a and b (either order) with distance <= max_dist (m)."""
+        valid = torch.arange(self.naconmax, device=self.torch_device) < self.nacon[0]
+        g = self.contact_geom
+        hit = ((g[:, 0] == geom_a) & (g[:, 1] == geom_b)) | ((g[:, 0] == geom_b) & (g[:, 1] == geom_a))
+        hit = hit & valid & (self.contact_dist <= max_dist)
+        out = torch.zeros(self.num_worlds, dtype=torch.int32, device=self.torch_device)
+        out.index_add_(0, self.contact_worldid.long().clamp(0, self.num_worlds - 1), hit.int())
+        return out > 0
+
+    def name_to_id(self, obj_type: mujoco.mjtObj, name: str) -> int:
+        """MuJoCo id of a named object; a clear error if the scene lacks it."""
+        idx = mujoco.mj_name2id(self.mjm, obj_type, name)
+        if idx < 0:
+            raise KeyError(f"the scene has no {obj_type.name[6:].lower()} named '{name}'")
+        return idx
+
+    @staticmethod
+    def numpy_keyframe_qpos(mjm: mujoco.MjModel, key: str) -> np.ndarray:
+        """qpos of a named keyframe of the MjModel."""
+        kid = mujoco.mj_name2id(mjm, mujoco.mjtObj.mjOBJ_KEY, key)
+        if kid < 0:
+            raise KeyError(f"the scene has no keyframe named '{key}'")
+        return mjm.key_qpos[kid].copy()
