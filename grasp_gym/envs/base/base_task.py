@@ -143,7 +143,7 @@ class BaseTask(VecEnv):
         self.episode_length_buf.masked_fill_(mask, 0)
         self._overflow_seen.masked_fill_(mask, False)
         if self.curriculum is not None:
-            self.curriculum.reset_mask(mask)
+            self.curriculum.reset(mask)
         self._on_reset(mask)
 
     def _nonfinite_worlds(self) -> torch.Tensor:

@@ -1,0 +1,19 @@
+"""Task registration: every task name users can pass to --task."""
+from grasp_gym.envs.franka.franka_grasp import FrankaGrasp
+from grasp_gym.envs.franka.franka_grasp_config import (
+    FrankaGraspAnnCfgPPO,
+    FrankaGraspAnnVanillaCfgPPO,
+    FrankaGraspCfg,
+    FrankaGraspCfgPPO,
+    FrankaGraspSnnVanillaCfgPPO,
+    FrankaGraspVanillaCfg,
+    FrankaLiftCfg,
+    FrankaLiftCfgPPO,
+)
+from grasp_gym.utils.task_registry import task_registry
+
+task_registry.register("franka_grasp_snn", FrankaGrasp, FrankaGraspCfg(), FrankaGraspCfgPPO())
+task_registry.register("franka_grasp_ann", FrankaGrasp, FrankaGraspCfg(), FrankaGraspAnnCfgPPO())
+task_registry.register("franka_grasp_snn_vanilla", FrankaGrasp, FrankaGraspVanillaCfg(), FrankaGraspSnnVanillaCfgPPO())
+task_registry.register("franka_grasp_ann_vanilla", FrankaGrasp, FrankaGraspVanillaCfg(), FrankaGraspAnnVanillaCfgPPO())
+task_registry.register("franka_lift_snn", FrankaGrasp, FrankaLiftCfg(), FrankaLiftCfgPPO())

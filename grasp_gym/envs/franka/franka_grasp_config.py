@@ -1,0 +1,172 @@
+"""Configs of the Franka grasp tasks: SNN/ANN x curriculum/vanilla, and a lift variant."""
+import math
+
+from grasp_gym.envs.base.base_task_config import BaseTaskCfg, BaseTaskCfgPPO
+
+# The paper's default actor observation (N0 = 18); "delta" is its delta observation vector.
+POLICY_TERMS = ["grip_pos", "cube_pos", "delta", "grip_yaw_rel", "grip_tilt", "finger_pos", "grip_vel"]
+VANILLA_POLICY_TERMS = [t for t in POLICY_TERMS if t != "delta"]
+PRIVILEGED_TERMS = ["arm_qpos", "pad_contacts", "cube_lin_vel"]
+
+
+class FrankaGraspCfg(BaseTaskCfg):
+    """SNN + curriculum task of the paper: end-effector control, 18 observations, 500 decisions."""
+
+    class env(BaseTaskCfg.env):
+        num_envs = 8192
+        num_observations = 18
+        num_actions = 7
+        episode_length_s = 10.0  # 500 decisions at 50 Hz: the paper's T = 500
+        fall_margin = 0.05  # m below the table top: the cube left the table
+
+    class sim(BaseTaskCfg.sim):
+        dt = 0.005
+        decimation = 4
+
+    class init_state(BaseTaskCfg.init_state):
+        joint_noise = 0.1  # rad
+        cube_region = {"x": [0.40, 0.65], "y": [-0.20, 0.20], "yaw": [-math.pi / 4, math.pi / 4]}
+
+    class control(BaseTaskCfg.control):
+        mode = "ee"  # "ee": dpos(3) + daxis-angle(3) + gripper(1); "joint": 7 joint deltas + 2 fingers
+        pos_scale = 0.02  # m per decision at |a| = 1
+        rot_scale = 0.10  # rad per decision at |a| = 1
+        joint_scale = 0.05  # rad per decision at |a| = 1 (joint mode)
+        ik_damping = 0.05  # damped least squares lambda
+        clip_actions = 1.0
+
+    class observations(BaseTaskCfg.observations):
+        policy = POLICY_TERMS
+        critic = POLICY_TERMS + PRIVILEGED_TERMS
+
+    class normalization(BaseTaskCfg.normalization):
+        class obs_scales:
+            grip_vel = 0.5
+        minmax_bounds = {
+            "grip_pos": ([0.0, -0.6, -0.05], [0.9, 0.6, 0.9]),
+            "cube_pos": ([0.2, -0.45, -0.05], [0.9, 0.45, 0.5]),
+            "delta": ([-0.8, -0.8, -0.9], [0.8, 0.8, 0.9]),
+            "grip_yaw_rel": (-1.0, 1.0),
+            "grip_tilt": (-1.0, 1.0),
+            "finger_pos": (0.0, 0.04),
+            "grip_vel": (-2.0, 2.0),
+            "arm_qpos": (-3.1, 3.8),
+            "pad_contacts": (0.0, 1.0),
+            "cube_lin_vel": (-2.0, 2.0),
+        }
+
+    class noise(BaseTaskCfg.noise):
+        add_noise = False
+
+        class noise_scales:
+            grip_pos = 0.002
+            cube_pos = 0.002
+            delta = 0.002
+
+    class rewards(BaseTaskCfg.rewards):
+        class scales:
+            prox_align = 1.0
+            grip_geom = 1.0
+            task = 1.0
+            pose = 1.0
+            pose_penalty = 1.0
+            lift = 0.0
+            action_rate = 0.0
+
+        # coefficients named as in the paper
+        alpha = [1.0, 0.5, 1.0, 0.5]
+        kappa = [10.0, 20.0, 10.0, 20.0]
+        beta = [0.25, 0.5, 0.5]
+        xi = [50.0, 20.0, 50.0]
+        gamma = 1.0
+        varsigma = 5.0
+        delta = [0.5, 0.5]
+        vartheta = [5.0, 1.0, 1.0]
+        penalty_lambda = 0.1
+        g_open = 0.08  # m, g* while approaching (fully open)
+        close_radius = 0.02  # m, within this the target opening g* becomes the cube width
+        squeeze_margin = 0.002  # m, finger target this much narrower than the opening = squeezing
+        width_tolerance = 0.008  # m, opening within cube width +- this counts as closed on the cube
+        lift_height = 0.04  # m above rest for "lifted"
+
+    class success:
+        hold_steps = 10  # consecutive grasped decisions that make an episode a grasp success
+
+    class curriculum(BaseTaskCfg.curriculum):
+        enabled = True
+        stages = [
+            {"until_step": 2000, "weights": {"prox_align": 1.0, "grip_geom": 0.3, "task": 0.3, "pose": 1.0}},
+            {"until_step": None, "weights": {"prox_align": 0.5, "grip_geom": 1.0, "task": 1.0, "pose": 0.5}},
+        ]
+        blend_steps = 0
+
+        class dead_zone(BaseTaskCfg.curriculum.dead_zone):
+            enabled = True
+
+
+class FrankaGraspCfgPPO(BaseTaskCfgPPO):
+    """PPO with the fully spiking actor and critic (one LIF layer of N1 = 256, N-LIF readout)."""
+
+    class actor(BaseTaskCfgPPO.actor):
+        class_name = "grasp_gym.modules.spiking:SpikingModel"
+        hidden_dims = [256]
+        obs_normalization = True
+        snn_timesteps = 8
+
+    class critic(BaseTaskCfgPPO.critic):
+        class_name = "grasp_gym.modules.spiking:SpikingModel"
+        hidden_dims = [256]
+        obs_normalization = True
+        snn_timesteps = 8
+
+    class runner(BaseTaskCfgPPO.runner):
+        experiment_name = "franka_grasp_snn"
+        max_iterations = 1500
+
+
+class FrankaGraspAnnCfgPPO(BaseTaskCfgPPO):
+    """The ANN baseline with the same depth: one hidden ReLU layer of 256."""
+
+    class runner(BaseTaskCfgPPO.runner):
+        experiment_name = "franka_grasp_ann"
+        max_iterations = 1500
+
+
+class FrankaGraspVanillaCfg(FrankaGraspCfg):
+    """The paper's baseline: no curriculum, no dead zone, no delta observation."""
+
+    class env(FrankaGraspCfg.env):
+        num_observations = 15
+
+    class observations(FrankaGraspCfg.observations):
+        policy = VANILLA_POLICY_TERMS
+        critic = VANILLA_POLICY_TERMS + PRIVILEGED_TERMS
+
+    class curriculum(FrankaGraspCfg.curriculum):
+        enabled = False
+
+        class dead_zone(FrankaGraspCfg.curriculum.dead_zone):
+            enabled = False
+
+
+class FrankaGraspSnnVanillaCfgPPO(FrankaGraspCfgPPO):
+    class runner(FrankaGraspCfgPPO.runner):
+        experiment_name = "franka_grasp_snn_vanilla"
+
+
+class FrankaGraspAnnVanillaCfgPPO(FrankaGraspAnnCfgPPO):
+    class runner(FrankaGraspAnnCfgPPO.runner):
+        experiment_name = "franka_grasp_ann_vanilla"
+
+
+class FrankaLiftCfg(FrankaGraspCfg):
+    """Beyond the paper: the same task with a lift term, success = lifted."""
+
+    class rewards(FrankaGraspCfg.rewards):
+        class scales(FrankaGraspCfg.rewards.scales):
+            lift = 2.0
+
+
+class FrankaLiftCfgPPO(FrankaGraspCfgPPO):
+    class runner(FrankaGraspCfgPPO.runner):
+        experiment_name = "franka_lift_snn"
