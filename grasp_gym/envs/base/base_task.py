@@ -17,6 +17,9 @@ from grasp_gym.sim import WarpSim, load_mj_model
 class BaseTask(VecEnv):
     """Buffers, decimated stepping, masked resets, reward discovery by name and observation groups.
 
+    step/reset run under torch.inference_mode (as rsl-rl's rollout does), so buffers they create can be
+    updated in place by any later call, inside or outside a training loop.
+
     Subclasses implement the hooks: _pre_physics_step (actions -> sim.ctrl), _compute_derived (geometry
     shared by rewards and observations), _termination, _sample_reset_state, _observation_terms and
     _reward_<name> methods for every non-zero entry of cfg.rewards.scales.
@@ -69,6 +72,7 @@ class BaseTask(VecEnv):
         """Current observation groups ("policy", "critic") as a TensorDict."""
         return self.obs_buf
 
+    @torch.inference_mode()
     def step(self, actions: torch.Tensor):
         """Apply actions, advance decimation physics steps and return (obs, rewards, dones, extras)."""
         clip = self.cfg.control.clip_actions
@@ -78,6 +82,7 @@ class BaseTask(VecEnv):
         self.post_physics_step()
         return self.obs_buf, self.rew_buf, self.reset_buf.long(), self.extras
 
+    @torch.inference_mode()
     def reset(self) -> TensorDict:
         """Reset every world and return the observations."""
         self.reset_envs(torch.ones(self.num_envs, dtype=torch.bool, device=self.device))
@@ -130,12 +135,14 @@ class BaseTask(VecEnv):
         """Observation groups from the task's named terms (scales, noise, min-max, clipping from the config)."""
         return self.obs_builder.build(self._observation_terms(), self.num_envs)
 
+    @torch.inference_mode()
     def reset_idx(self, env_ids: torch.Tensor) -> None:
         """Reset the listed envs (legged_gym signature); the step path itself uses masks."""
         mask = torch.zeros(self.num_envs, dtype=torch.bool, device=self.device)
         mask[env_ids] = True
         self.reset_envs(mask)
 
+    @torch.inference_mode()
     def reset_envs(self, mask: torch.Tensor) -> None:
         """Masked reset: sample new states for the envs in mask and write them into the simulation."""
         qpos, qvel, ctrl = self._sample_reset_state(mask)

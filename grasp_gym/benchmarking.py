@@ -1,0 +1,170 @@
+"""Measurements behind scripts/benchmark.py: warm-up excluded, median of repeats, synced clocks."""
+from __future__ import annotations
+
+import glob
+import statistics
+import time
+
+import mujoco_warp as mjw
+import torch
+import warp as wp
+
+
+def _sync(device) -> None:
+    if torch.device(device).type == "cuda":
+        torch.cuda.synchronize(device)
+
+
+def measure_raw_physics(sim, steps: int, repeats: int) -> float:
+    """Physics steps/s of sim (all worlds): decimation mjw.step calls per launch, one CUDA graph on GPU."""
+    k = sim.decimation
+
+    def run():
+        for _ in range(k):
+            mjw.step(sim.model, sim.data)
+
+    with wp.ScopedDevice(sim.wp_device):
+        if sim.is_cuda:
+            with wp.ScopedStream(sim._stream):
+                run()
+                with wp.ScopedCapture() as cap:
+                    run()
+            graph = cap.graph
+            launch = lambda: wp.capture_launch(graph, stream=sim._stream)  # noqa: E731
+        else:
+            launch = run
+        launch()
+        times = []
+        for _ in range(repeats):
+            _sync(sim.torch_device)
+            start = time.perf_counter()
+            for _ in range(steps):
+                launch()
+            _sync(sim.torch_device)
+            times.append(time.perf_counter() - start)
+    return sim.num_worlds * k * steps / statistics.median(times)
+
+
+def measure_env_step(env, steps: int, repeats: int) -> dict:
+    """env.step with uniform random actions: env-steps/s (all envs) and ms per step."""
+    n, a = env.num_envs, env.num_actions
+    for _ in range(10):  # warm-up: kernels, allocator
+        env.step(2.0 * torch.rand(n, a, device=env.device) - 1.0)
+    times = []
+    for _ in range(repeats):
+        _sync(env.device)
+        start = time.perf_counter()
+        for _ in range(steps):
+            env.step(2.0 * torch.rand(n, a, device=env.device) - 1.0)
+        _sync(env.device)
+        times.append(time.perf_counter() - start)
+    t = statistics.median(times)
+    return {"env_steps_per_s": n * steps / t, "env_step_ms": 1e3 * t / steps}
+
+
+def _read_scalars(log_dir: str, tag: str) -> list:
+    """Values of one TensorBoard scalar tag written by rsl-rl's logger."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    files = glob.glob(f"{log_dir}/events.out.tfevents.*")
+    if not files:
+        return []
+    acc = EventAccumulator(log_dir, size_guidance={"scalars": 0})
+    acc.Reload()
+    return [e.value for e in acc.Scalars(tag)] if tag in acc.Tags()["scalars"] else []
+
+
+def measure_training(env, task: str, iterations: int, log_root: str, device: str) -> dict:
+    """OnPolicyRunner.learn for `iterations`: env-steps/s with collection/update split (from its own logs)."""
+    from grasp_gym.utils.helpers import get_args
+    from grasp_gym.utils.task_registry import task_registry
+
+    args = get_args(argv=["--task", task, "--sim_device", device, "--rl_device", device])
+    _, train_cfg = task_registry.get_cfgs(task)
+    if torch.device(device).type == "cuda":
+        torch.cuda.reset_peak_memory_stats(device)
+    env.reset()
+    runner, train_cfg = task_registry.make_alg_runner(env, name=task, args=args, train_cfg=train_cfg,
+                                                      log_root=log_root)
+    runner.learn(num_learning_iterations=iterations)
+    runner.logger.writer.flush()
+    log_dir = runner.logger.log_dir
+    collect = _read_scalars(log_dir, "Perf/collection_time")[2:]  # the first iterations compile and warm up
+    learn = _read_scalars(log_dir, "Perf/learning_time")[2:]
+    steps = env.num_envs * train_cfg.runner.num_steps_per_env
+    out = {"iterations_timed": len(collect)}
+    if collect:
+        c, u = statistics.median(collect), statistics.median(learn)
+        out.update(env_steps_per_s=steps / (c + u), collection_s=c, update_s=u, collection_share=c / (c + u))
+    if torch.device(device).type == "cuda":
+        out["peak_torch_mem_gib"] = torch.cuda.max_memory_allocated(device) / 2**30
+        free, total = torch.cuda.mem_get_info(device)
+        out["device_mem_used_gib"] = (total - free) / 2**30
+    return out
+
+
+def measure_soak(env, total_env_steps: int) -> dict:
+    """Random actions at the clip limits with random gripper pauses: non-finite resets, overflows, NaN obs."""
+    n, a, dev = env.num_envs, env.num_actions, env.device
+    clip = env.cfg.control.clip_actions
+    saved_interval = env.cfg.sim.overflow_check_interval
+    env.cfg.sim.overflow_check_interval = 1 << 62  # count overflows here instead of raising mid-soak
+    nonfinite = torch.zeros((), device=dev)
+    overflow = torch.zeros((), device=dev)
+    nan_obs = torch.zeros((), device=dev)
+    actions = torch.zeros(n, a, device=dev)
+    iters = max(total_env_steps // n, 1)
+    start = time.perf_counter()
+    try:
+        for _ in range(iters):
+            new = clip * torch.sign(torch.rand(n, a, device=dev) - 0.5)
+            pause = torch.rand(n, device=dev) < 0.1  # hold the gripper command where it was
+            new[:, -1] = torch.where(pause, actions[:, -1], new[:, -1])
+            actions = new
+            obs, _, _, _ = env.step(actions)
+            nonfinite += env.nonfinite_buf.sum()
+            overflow += env.sim.capacity_overflow().sum()
+            nan_obs += (~torch.isfinite(obs["policy"])).any(dim=1).sum() + (~torch.isfinite(obs["critic"])).any(
+                dim=1
+            ).sum()
+    finally:
+        env.cfg.sim.overflow_check_interval = saved_interval
+    _sync(dev)
+    return {
+        "env_steps": iters * n,
+        "seconds": time.perf_counter() - start,
+        "nonfinite_worlds_reset": int(nonfinite.item()),
+        "contact_overflow_world_steps": int(overflow.item()),
+        "nan_observations": int(nan_obs.item()),
+    }
+
+
+def markdown_report(results: dict) -> str:
+    """Markdown table of a benchmark results dict (scripts/benchmark.py's JSON)."""
+    lines = [f"# grasp_gym benchmark — {results['card']} ({results['date']}, task {results['task']})", ""]
+    head = ["num_envs", "physics steps/s", "env-steps/s", "env/ceiling", "SNN fwd ms (eager/compiled)",
+            "ANN fwd ms", "PPO SNN env-steps/s", "PPO ANN env-steps/s"]
+    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    fmt = lambda v, f="{:,.0f}": "–" if v is None else f.format(v)  # noqa: E731
+    for r in results["runs"]:
+        snn = f"{fmt(r.get('snn_forward_ms_eager'), '{:.3f}')} / {fmt(r.get('snn_forward_ms_compiled'), '{:.3f}')}"
+        lines.append("| " + " | ".join([
+            str(r["num_envs"]), fmt(r.get("physics_steps_per_s")), fmt(r.get("env_steps_per_s")),
+            fmt(r.get("env_vs_ceiling"), "{:.0%}"), snn, fmt(r.get("ann_forward_ms"), "{:.3f}"),
+            fmt(r.get("train_snn", {}).get("env_steps_per_s")), fmt(r.get("train_ann", {}).get("env_steps_per_s")),
+        ]) + " |")
+    lines.append("")
+    for r in results["runs"]:
+        for kind in ("train_snn", "train_ann"):
+            t = r.get(kind)
+            if t and "collection_s" in t:
+                mem = f", peak torch memory {t['peak_torch_mem_gib']:.2f} GiB" if "peak_torch_mem_gib" in t else ""
+                lines.append(f"- {r['num_envs']} envs, {kind[6:].upper()} PPO iteration: collection "
+                             f"{t['collection_s']:.3f} s + update {t['update_s']:.3f} s "
+                             f"({t['collection_share']:.0%} collection){mem}")
+        if "soak" in r:
+            s = r["soak"]
+            lines.append(f"- soak at {r['num_envs']} envs: {s['env_steps']:,} env steps in {s['seconds']:.1f} s — "
+                         f"non-finite worlds reset {s['nonfinite_worlds_reset']}, contact-overflow world-steps "
+                         f"{s['contact_overflow_world_steps']}, NaN observations {s['nan_observations']}")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,142 @@
+"""Throughput of grasp_gym: raw physics ceiling, env.step, policy inference, PPO loop, memory, soak.
+
+python scripts/benchmark.py                      # CUDA if present: 8192 and 32768 envs
+python scripts/benchmark.py --device cpu         # 8, 64, 256 envs on the CPU
+Writes benchmarks/<card>_<date>.json and .md (the card from torch.cuda.get_device_name() or "cpu").
+"""
+import argparse
+import datetime
+import json
+import os
+import statistics
+import sys
+import tempfile
+import time
+
+import torch
+
+import grasp_gym.envs  # noqa: F401  (registers the tasks)
+from grasp_gym import GRASP_GYM_ROOT_DIR
+from grasp_gym.benchmarking import (
+    markdown_report,
+    measure_env_step,
+    measure_raw_physics,
+    measure_soak,
+    measure_training,
+)
+from grasp_gym.modules.spiking import benchmark_forward
+from grasp_gym.utils.task_registry import task_registry
+
+
+def parse_args(argv=None):
+    """Command-line flags of the benchmark."""
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--device", default="cuda:0" if torch.cuda.is_available() else "cpu")
+    p.add_argument("--num_envs", type=int, nargs="+", default=None, help="env counts (default by device)")
+    p.add_argument("--task", default="franka_grasp_snn")
+    p.add_argument("--steps", type=int, default=None, help="timed env steps per measurement")
+    p.add_argument("--repeats", type=int, default=3, help="repeats per measurement (median reported)")
+    p.add_argument("--train_iterations", type=int, default=None, help="PPO iterations timed per model")
+    p.add_argument("--soak", type=int, default=None, help="env steps of the soak test (0 = skip)")
+    p.add_argument("--sections", default="physics,env,inference,train,soak")
+    p.add_argument("--out_dir", default=os.path.join(GRASP_GYM_ROOT_DIR, "benchmarks"))
+    args = p.parse_args(argv)
+    cuda = args.device.startswith("cuda")
+    if cuda and not torch.cuda.is_available():
+        p.error(f"--device {args.device} requested but CUDA is not available")
+    args.num_envs = args.num_envs or ([8192, 32768] if cuda else [8, 64, 256])
+    if min(args.num_envs) < 1:
+        p.error("--num_envs must be positive")
+    args.steps = args.steps or (200 if cuda else 10)
+    args.train_iterations = args.train_iterations or (10 if cuda else 2)
+    args.soak = (10_000_000 if cuda else 2_000) if args.soak is None else args.soak
+    unknown = set(args.sections.split(",")) - {"physics", "env", "inference", "train", "soak"}
+    if unknown:
+        p.error(f"unknown --sections {sorted(unknown)}")
+    return args
+
+
+def make_env(task, num_envs, device, overrides=()):
+    """A registered task's env with num_envs worlds on device."""
+    from grasp_gym.utils.helpers import apply_overrides
+
+    env_cfg, train_cfg = task_registry.get_cfgs(task)
+    env_cfg.env.num_envs = num_envs
+    apply_overrides(env_cfg, train_cfg, list(overrides))
+    return task_registry.get_task_class(task)(cfg=env_cfg, sim_device=device), train_cfg
+
+
+def card_name(device: str) -> str:
+    """GPU name from torch (or 'cpu')."""
+    return torch.cuda.get_device_name(torch.device(device)) if device.startswith("cuda") else "cpu"
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    sections = set(args.sections.split(","))
+    card = card_name(args.device)
+    results = {"card": card, "device": args.device, "date": datetime.date.today().isoformat(),
+               "task": args.task, "torch": torch.__version__, "runs": []}
+    for n in args.num_envs:
+        row = {"num_envs": n}
+        env, train_cfg = make_env(args.task, n, args.device)
+        decimation = env.cfg.sim.decimation
+        if "physics" in sections:
+            row["physics_steps_per_s"] = measure_raw_physics(env.sim, args.steps, args.repeats)
+        if "env" in sections:
+            row.update(measure_env_step(env, args.steps, args.repeats))
+            if "physics_steps_per_s" in row:
+                row["env_vs_ceiling"] = row["env_steps_per_s"] / (row["physics_steps_per_s"] / decimation)
+        if "inference" in sections:
+            snn = dict(input_dim=env.num_obs, output_dim=env.num_actions, hidden_dim=256, timesteps=8)
+            row["snn_forward_ms_eager"] = benchmark_forward({**snn, "compile": False}, n, args.device)
+            if args.device.startswith("cuda"):
+                row["snn_forward_ms_compiled"] = benchmark_forward({**snn, "compile": True}, n, args.device)
+            row["ann_forward_ms"] = _ann_forward_ms(env, n, args.device)
+            if "env_step_ms" in row:
+                best = row.get("snn_forward_ms_compiled", row["snn_forward_ms_eager"])
+                row["snn_inference_share"] = best / (row["env_step_ms"] + best)
+        if "train" in sections:
+            for kind, task in (("snn", args.task), ("ann", args.task.replace("_snn", "_ann"))):
+                with tempfile.TemporaryDirectory() as tmp:
+                    row[f"train_{kind}"] = measure_training(env, task, args.train_iterations, tmp, args.device)
+        if "soak" in sections and args.soak > 0 and n == args.num_envs[0]:
+            row["soak"] = measure_soak(env, args.soak)
+        results["runs"].append(row)
+        print(json.dumps(row, indent=1))
+        del env
+        if args.device.startswith("cuda"):
+            torch.cuda.empty_cache()
+    os.makedirs(args.out_dir, exist_ok=True)
+    stem = os.path.join(args.out_dir, f"{card.replace(' ', '_')}_{results['date']}")
+    with open(stem + ".json", "w") as f:
+        json.dump(results, f, indent=1)
+    with open(stem + ".md", "w") as f:
+        f.write(markdown_report(results))
+    print(markdown_report(results))
+    print(f"wrote {stem}.json and {stem}.md")
+    return 0
+
+
+def _ann_forward_ms(env, batch, device):
+    """ms per forward of the ANN baseline (18-256-7 ReLU MLP of rsl-rl)."""
+    from rsl_rl.modules import MLP
+
+    mlp = MLP(env.num_obs, env.num_actions, [256], "relu").to(device)
+    x = torch.randn(batch, env.num_obs, device=device)
+    times = []
+    with torch.inference_mode():
+        for i in range(60):
+            if device.startswith("cuda"):
+                torch.cuda.synchronize()
+            t = time.perf_counter()
+            mlp(x)
+            if device.startswith("cuda"):
+                torch.cuda.synchronize()
+            if i >= 10:
+                times.append((time.perf_counter() - t) * 1e3)
+    return statistics.median(times)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,41 @@
+"""Train a registered task with rsl-rl-lib 5's OnPolicyRunner: python scripts/train.py --task=franka_grasp_snn."""
+import os
+import sys
+
+import grasp_gym.envs  # noqa: F401  (registers the tasks)
+from grasp_gym.utils.helpers import get_args
+from grasp_gym.utils.task_registry import task_registry
+
+
+def train(args) -> str:
+    """Build the env and runner from args, learn for max_iterations, return the run folder."""
+    env, _ = task_registry.make_env(name=args.task, args=args)
+    runner, train_cfg = task_registry.make_alg_runner(env=env, name=args.task, args=args)
+    log_dir = runner.logger.log_dir
+    print(f"[train] {args.task}: {env.num_envs} envs on {env.device}, {train_cfg.runner.max_iterations} iterations, "
+          f"logging to {log_dir}")
+    try:
+        runner.learn(num_learning_iterations=train_cfg.runner.max_iterations, init_at_random_ep_len=True)
+    except KeyboardInterrupt:
+        if log_dir is not None:
+            path = os.path.join(log_dir, f"model_{runner.current_learning_iteration}.pt")
+            runner.save(path)
+            print(f"\n[train] interrupted: saved {path}")
+        raise SystemExit(130)
+    return log_dir
+
+
+def main(argv=None) -> int:
+    """Entry point with one-line errors for bad input."""
+    args = get_args(argv=argv)
+    try:
+        train(args)
+    except (ValueError, KeyError, FileNotFoundError, OSError) as err:
+        message = err.args[0] if isinstance(err, KeyError) and err.args else err
+        print(f"error: {message}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
