@@ -20,7 +20,7 @@ setup(
         "tqdm",
     ],
     extras_require={
-        "test": ["pytest", "onnx", "onnxscript", "imageio", "imageio-ffmpeg", "nir", "matplotlib"],
+        "test": ["pytest", "onnx", "onnxscript", "onnxruntime", "imageio", "imageio-ffmpeg", "nir", "matplotlib"],
         "video": ["imageio", "imageio-ffmpeg"],
         "nir": ["nir"],
         "plot": ["matplotlib"],

@@ -109,7 +109,7 @@ class BaseTask(VecEnv):
         self.reset_envs(self.reset_buf)
         self._compute_derived()
         self.obs_buf = self.compute_observations()
-        self.extras["episode"] = self.episode_stats.log_dict(self.common_step_counter, self._step_log())
+        self.extras["episode"] = self.episode_stats.log_dict(self.common_step_counter, self._step_log)
         self.extras["log"] = self.extras["episode"]
 
     def check_termination(self) -> None:

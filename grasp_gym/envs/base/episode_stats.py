@@ -35,8 +35,8 @@ class EpisodeStats:
         self.window_episodes += d.sum()
         self.window_nonfinite += nonfinite.float().sum()
 
-    def log_dict(self, step: int, step_log: dict) -> dict:
-        """Every log_interval steps: window means (last value where no episode ended) plus step_log."""
+    def log_dict(self, step: int, step_log) -> dict:
+        """Every log_interval steps: window means (last value where no episode ended) plus step_log()."""
         if step % self.log_interval != 0:
             return {}
         count = self.window_episodes.clamp(min=1.0)
@@ -51,5 +51,5 @@ class EpisodeStats:
         out["Episode/finished"] = self.window_episodes.clone()
         self.window_episodes.zero_()
         self.window_nonfinite.zero_()
-        out.update(step_log)
+        out.update(step_log())
         return out
