@@ -133,6 +133,7 @@ class BaseTaskCfgPPO(BaseConfig):
     class runner:
         num_steps_per_env = 24
         max_iterations = 1500
+        cpu_max_iterations = 30  # used on the CPU when --max_iterations is not given (a short, visible run)
         save_interval = 50
         obs_groups = {"actor": ["policy"], "critic": ["critic"]}
         logger = "tensorboard"
