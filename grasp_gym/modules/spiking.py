@@ -1,0 +1,197 @@
+"""SpikingModel: the fully spiking actor / critic for rsl-rl-lib 5 (an MLPModel whose MLP is a LIF → N-LIF SNN).
+
+Build it through rsl-rl's config dicts, e.g. ``{"class_name": "grasp_gym.modules.spiking:SpikingModel",
+"hidden_dims": [256], "snn_timesteps": 8, ...}`` for both "actor" (with a distribution_cfg) and "critic".
+It is the spiking counterpart of the old rsl-rl ``ActorCritic``: rsl-rl 5 builds actor and critic as separate
+models, so "spiking actor-critic" = one SpikingModel for each. See docs/spiking.md.
+"""
+
+from __future__ import annotations
+
+import copy
+import statistics
+import time
+
+import torch
+import torch.nn as nn
+from tensordict import TensorDict
+
+from rsl_rl.models import MLPModel
+from rsl_rl.modules import EmpiricalNormalization
+from rsl_rl.modules.distribution import Distribution
+from rsl_rl.utils import resolve_class
+
+from grasp_gym.modules.network import SpikingNetwork
+
+
+class SpikingModel(MLPModel):
+    """rsl-rl model with a spiking network in place of the MLP; normalization/distribution as in MLPModel."""
+
+    def __init__(
+        self,
+        obs: TensorDict,
+        obs_groups: dict[str, list[str]],
+        obs_set: str,
+        output_dim: int,
+        hidden_dims: tuple[int, ...] | list[int] = (256,),
+        obs_normalization: bool = False,
+        distribution_cfg: dict | None = None,
+        snn_timesteps: int = 8,
+        lam: float = 0.5,
+        resistance: float = 1.0,
+        v_threshold: float = 1.0,
+        reset: str = "hard",
+        readout: str = "mean",
+        surrogate: str = "atan",
+        surrogate_slope: float = 2.0,
+        encoder: str = "direct",
+        encoder_low: float | list[float] = -3.0,
+        encoder_high: float | list[float] = 3.0,
+        input_gain: float = 2.0,
+        compile: bool | str = "auto",
+        activation: str | None = None,
+    ) -> None:
+        """Build normalizer, distribution and SNN; `activation` is accepted for config compatibility and ignored."""
+        # MLPModel.__init__ would build an unused MLP, so set up its attributes here instead
+        nn.Module.__init__(self)
+        if len(hidden_dims) != 1:
+            raise ValueError(
+                f"SpikingModel has exactly one hidden (LIF) layer: hidden_dims must have one entry, got {hidden_dims}."
+            )
+        self.obs_groups, self.obs_dim = self._get_obs_dim(obs, obs_groups, obs_set)
+        self.obs_normalization = obs_normalization
+        self.obs_normalizer = EmpiricalNormalization(self.obs_dim) if obs_normalization else nn.Identity()
+        if distribution_cfg is not None:
+            dist_class, dist_cfg = resolve_class(distribution_cfg)
+            self.distribution: Distribution | None = dist_class(output_dim, **dist_cfg)
+            net_output_dim = self.distribution.input_dim
+        else:
+            self.distribution = None
+            net_output_dim = output_dim
+        # Named `mlp` because rsl-rl's MLPModel.forward and init_mlp_weights address the network by that name
+        self.mlp = SpikingNetwork(
+            self._get_latent_dim(),
+            net_output_dim,
+            hidden_dim=hidden_dims[0],
+            timesteps=snn_timesteps,
+            lam=lam,
+            resistance=resistance,
+            v_threshold=v_threshold,
+            reset=reset,
+            readout=readout,
+            surrogate=surrogate,
+            surrogate_slope=surrogate_slope,
+            encoder=encoder,
+            encoder_low=encoder_low,
+            encoder_high=encoder_high,
+            input_gain=input_gain,
+            compile=compile,
+        )
+        if self.distribution is not None and type(self.distribution).init_mlp_weights is not Distribution.init_mlp_weights:
+            self.distribution.init_mlp_weights(self.mlp)
+            # The hook sets output biases as if they were the output; divide by the N-LIF gain so they still are
+            with torch.no_grad():
+                self.mlp.fc_out.bias /= self.mlp.readout_gain()
+
+    @property
+    def snn(self) -> SpikingNetwork:
+        """The spiking network (same object as self.mlp)."""
+        return self.mlp
+
+    def as_jit(self) -> nn.Module:
+        """Return a TorchScript-able deterministic copy (normalizer → SNN with Heaviside spikes → mean)."""
+        return _JitSpikingModel(self)
+
+    def as_onnx(self, verbose: bool) -> nn.Module:
+        """Return an ONNX-exportable deterministic copy with rsl-rl's dummy-input / name interface."""
+        return _OnnxSpikingModel(self, verbose)
+
+
+class _JitSpikingModel(nn.Module):
+    """Exportable SpikingModel for TorchScript (input: concatenated raw observations)."""
+
+    def __init__(self, model: SpikingModel) -> None:
+        """Copy normalizer and SNN; the SNN copy uses exact Heaviside spikes."""
+        super().__init__()
+        self.obs_normalizer = copy.deepcopy(model.obs_normalizer)
+        self.snn = model.mlp.export_copy()
+        if model.distribution is not None:
+            self.deterministic_output = model.distribution.as_deterministic_output_module()
+        else:
+            self.deterministic_output = nn.Identity()
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        """Deterministic action (or value) for observations x [B, obs_dim]."""
+        return self.deterministic_output(self.snn(self.obs_normalizer(x)))
+
+    @torch.jit.export
+    def reset(self) -> None:
+        """No state between decisions: membranes restart from 0 at every call."""
+        pass
+
+
+class _OnnxSpikingModel(_JitSpikingModel):
+    """Exportable SpikingModel for torch.onnx.export as called by rsl-rl's runner."""
+
+    is_recurrent: bool = False
+
+    def __init__(self, model: SpikingModel, verbose: bool) -> None:
+        """Copy the model and remember the input size for the dummy input."""
+        super().__init__(model)
+        self.verbose = verbose
+        self.input_size = model.obs_dim
+
+    def get_dummy_inputs(self) -> tuple[torch.Tensor]:
+        """One zero observation for tracing."""
+        return (torch.zeros(1, self.input_size),)
+
+    @property
+    def input_names(self) -> list[str]:
+        """ONNX input names."""
+        return ["obs"]
+
+    @property
+    def output_names(self) -> list[str]:
+        """ONNX output names."""
+        return ["actions"]
+
+
+def benchmark_forward(
+    model_or_kwargs: nn.Module | dict | None = None,
+    batch: int = 8192,
+    device: str | torch.device = "cuda",
+    repeats: int = 100,
+    warmup: int = 20,
+) -> float:
+    """Median ms per inference forward of the network (normalizer + SNN/MLP), synced, warm-up excluded.
+
+    model_or_kwargs: an MLPModel/SpikingModel, a SpikingNetwork, or a dict of SpikingNetwork kwargs (defaults
+    N0=18, N2=7, N1=256, T=8). Runs under torch.inference_mode like rsl-rl's rollout.
+    """
+    if model_or_kwargs is None or isinstance(model_or_kwargs, dict):
+        kwargs = {"input_dim": 18, "output_dim": 7, "hidden_dim": 256, "timesteps": 8, **(model_or_kwargs or {})}
+        model_or_kwargs = SpikingNetwork(**kwargs)
+    model = model_or_kwargs.to(device)
+    if isinstance(model, MLPModel):
+        input_dim = model.obs_dim
+
+        def fn(x: torch.Tensor) -> torch.Tensor:
+            return model.mlp(model.obs_normalizer(x))
+
+    else:
+        input_dim = model.input_dim
+        fn = model
+    x = torch.randn(batch, input_dim, device=device)
+    is_cuda = torch.device(device).type == "cuda"
+    times = []
+    with torch.inference_mode():
+        for i in range(warmup + repeats):
+            if is_cuda:
+                torch.cuda.synchronize(device)
+            start = time.perf_counter()
+            fn(x)
+            if is_cuda:
+                torch.cuda.synchronize(device)
+            if i >= warmup:
+                times.append((time.perf_counter() - start) * 1e3)
+    return statistics.median(times)
