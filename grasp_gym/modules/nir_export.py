@@ -1,0 +1,187 @@
+"""Export a SpikingModel actor (or critic) to the Neuromorphic Intermediate Representation (NIR, nir >= 1.0).
+
+Graph: Input → obs_norm (Affine) → fc_in (Affine) → lif (LIF) → fc_out (Affine) → li (LI) [→ mean (I)] → Output.
+Our per-step update v ← v + λ(−v + R·I) is the forward-Euler step (dt) of NIR's τ dv/dt = (v_leak − v) + R·I with
+τ = dt/λ, v_leak = 0. How to run the graph (T_snn steps per decision, constant input, states reset to 0 per
+decision, which step/average to read) is stored in the graph metadata. Derivation and caveats: docs/nir.md.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import torch
+import torch.nn as nn
+
+DEFAULT_DT = 1e-3  # 1 ms per SNN timestep: a nominal choice, only τ = dt/λ depends on it
+INSTALL_HINT = "NIR export needs the optional 'nir' package: pip install -e .[nir]"
+
+
+class NIRExportError(ValueError):
+    """The model uses a feature the NIR graph cannot express exactly; nothing was written."""
+
+
+def _require_nir():
+    """Import nir or raise an ImportError that says how to install it."""
+    try:
+        import nir
+    except ImportError as err:
+        raise ImportError(INSTALL_HINT) from err
+    return nir
+
+
+def _np(t: torch.Tensor) -> np.ndarray:
+    """Detached float32 numpy copy on the CPU."""
+    return t.detach().to("cpu", torch.float32).numpy().copy()
+
+
+def _normalizer_affine(normalizer: nn.Module, obs_dim: int) -> tuple[np.ndarray, np.ndarray]:
+    """rsl-rl EmpiricalNormalization (x − mean)/(std + eps) as W = diag(1/(std+eps)), b = −mean/(std+eps)."""
+    if isinstance(normalizer, nn.Identity):
+        return np.eye(obs_dim, dtype=np.float32), np.zeros(obs_dim, dtype=np.float32)
+    mean = normalizer._mean.detach().double().cpu().flatten()
+    scale = 1.0 / (normalizer._std.detach().double().cpu().flatten() + normalizer.eps)
+    return np.diag(scale.numpy()).astype(np.float32), (-mean * scale).numpy().astype(np.float32)
+
+
+def _output_rows(model: nn.Module) -> tuple[slice, str]:
+    """Rows of fc_out that form the deterministic output, and a one-word description of it."""
+    from rsl_rl.modules.distribution import GaussianDistribution, HeteroscedasticGaussianDistribution
+
+    dist = model.distribution
+    n_flat = model.mlp.fc_out.out_features
+    if dist is None:
+        if not isinstance(model.mlp.output_reshape, nn.Identity):
+            raise NIRExportError("a model without distribution and a multi-dimensional output is not supported.")
+        return slice(0, n_flat), "value"
+    if isinstance(dist, HeteroscedasticGaussianDistribution):
+        # Output is Unflatten(-1, (2, A)) and the mean is [..., 0, :] = the first A flat rows; the readout is
+        # per neuron, so dropping the std rows changes nothing for the mean
+        return slice(0, dist.output_dim), "gaussian_mean"
+    if type(dist) is GaussianDistribution:
+        return slice(0, n_flat), "gaussian_mean"  # deterministic_output is the identity
+    raise NIRExportError(
+        f"the deterministic output of {type(dist).__name__} is not an affine function of the readout "
+        "(e.g. Beta: softplus ratio); NIR has no node for it. Use GaussianDistribution."
+    )
+
+
+def check_nir_exportable(model: nn.Module) -> None:
+    """Raise NIRExportError (or TypeError) with the reason if export_nir cannot represent `model` exactly."""
+    from grasp_gym.modules.network import SpikingNetwork
+
+    net = getattr(model, "mlp", None)
+    if not isinstance(net, SpikingNetwork) or not hasattr(model, "obs_normalizer"):
+        raise TypeError(f"export_nir needs a grasp_gym SpikingModel, got {type(model).__name__}.")
+    if net.use_lcc:
+        raise NIRExportError(
+            "encoder='lcc' is not expressible: NIR has no latency-encoder node, and the spike time "
+            "⌊(1 − clip(x̂))(T−1)⌋ is an input-dependent delay that no NIR node computes. Train with encoder='direct'."
+        )
+    if net.lif.subtract_reset:
+        raise NIRExportError(
+            "reset='subtract' is not expressible: NIR's LIF always resets to the constant v_reset "
+            "(v ← v − v_th is not a NIR reset). Train with reset='hard'."
+        )
+    _output_rows(model)
+
+
+def export_nir(
+    model: nn.Module,
+    path: str | os.PathLike,
+    dt: float = DEFAULT_DT,
+    mean_as_integrator: bool = False,
+    verbose: bool = True,
+):
+    """Write `model` (grasp_gym SpikingModel) as a NIR graph to `path` and return the nir.NIRGraph.
+
+    dt: SNN timestep in seconds (τ = dt/λ). mean_as_integrator: for readout='mean', append a NIR integrator
+    I(r = 1/(T_snn·dt)) after the LI layer, so the Output at step T_snn *is* the mean (exact under forward
+    Euler); otherwise the Output is the LI state and the metadata says to average it over the T_snn steps.
+    """
+    nir = _require_nir()
+    check_nir_exportable(model)
+    if not dt > 0:
+        raise ValueError(f"dt must be > 0, got {dt}.")
+    net = model.mlp
+    lif = net.lif
+    rows, output_kind = _output_rows(model)
+    T, lam, R, v_th = net.timesteps, lif.lam, lif.resistance, lif.v_threshold
+    n_in, n_hidden = net.input_dim, net.hidden_dim
+    w_out, b_out = _np(net.fc_out.weight)[rows], _np(net.fc_out.bias)[rows]
+    n_out = w_out.shape[0]
+
+    def full(n: int, value: float) -> np.ndarray:
+        return np.full(n, value, dtype=np.float32)
+
+    norm_w, norm_b = _normalizer_affine(model.obs_normalizer, n_in)
+    # Order matters only for readability: nir.read returns nodes sorted by name, follow the edges instead
+    nodes = {
+        "input": nir.Input(input_type=np.array([n_in])),
+        "obs_norm": nir.Affine(weight=norm_w, bias=norm_b),
+        "fc_in": nir.Affine(weight=_np(net.fc_in.weight), bias=_np(net.fc_in.bias)),
+        # λ = dt/τ; hard reset v ← 0; v_leak = 0 (our leak pulls towards 0)
+        "lif": nir.LIF(
+            tau=full(n_hidden, dt / lam),
+            r=full(n_hidden, R),
+            v_leak=full(n_hidden, 0.0),
+            v_threshold=full(n_hidden, v_th),
+            v_reset=full(n_hidden, 0.0),
+        ),
+        "fc_out": nir.Affine(weight=w_out, bias=b_out),
+        "li": nir.LI(tau=full(n_out, dt / lam), r=full(n_out, R), v_leak=full(n_out, 0.0)),
+    }
+    chain = list(nodes)
+    use_integrator = net.mean_readout and mean_as_integrator
+    if use_integrator:
+        # Euler: m[t] = m[t−1] + dt·r·u[t] = Σ u / T at t = T, i.e. (1/(T dt)) ∫ u dt, the continuous time-mean
+        nodes["mean"] = nir.I(r=full(n_out, 1.0 / (T * dt)))
+        chain.append("mean")
+    nodes["output"] = nir.Output(output_type=np.array([n_out]))
+    chain.append("output")
+    edges = list(zip(chain[:-1], chain[1:]))
+
+    if not net.mean_readout:
+        readout, rule = "last", "the Output at step T_snn (the LI state u[T_snn])"
+    elif use_integrator:
+        readout, rule = "mean", "the Output at step T_snn (the integrator, = mean over the T_snn LI states)"
+    else:
+        readout, rule = "mean", "the mean over the T_snn steps of the Output (the LI state); NIR has no time-mean node"
+    metadata = {
+        "source": "grasp_gym SpikingModel (rsl-rl-lib 5), exported by grasp_gym.modules.nir_export",
+        "dt": float(dt),
+        "T_snn": int(T),
+        "lam": float(lam),
+        "readout": readout,
+        "readout_rule": f"action = {rule}",
+        "readout_in_graph": bool(use_integrator or not net.mean_readout),
+        "output": output_kind,
+        "simulation": (
+            "per decision: reset every state (LIF v, LI u, integrator) to 0, hold the input constant for T_snn "
+            "steps of forward Euler with step dt, v += dt/tau*(v_leak - v + r*I); each step evaluates the nodes in "
+            "edge order with no delay (spikes of step t drive the LI at step t)"
+        ),
+        "spike_condition": (
+            "trained model spikes at v >= v_threshold, NIR at v > v_threshold: they differ only when v equals "
+            "v_threshold exactly"
+        ),
+        "input_desc": f"concatenated raw observation groups {','.join(getattr(model, 'obs_groups', []))} "
+        f"({n_in} values), normalized inside the graph (obs_norm)",
+        "action_clipping": "none in the policy (the environment clips actions, as for the JIT/ONNX exports)",
+    }
+    graph = nir.NIRGraph(nodes=nodes, edges=edges, metadata=metadata)
+    path = os.fspath(path)
+    if os.path.dirname(path):
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+    nir.write(path, graph)
+    if verbose:
+        print(f"[export_nir] {path}: {' -> '.join(chain)}, dt={dt:g} s, T_snn={T}, readout: action = {rule}")
+    return graph
+
+
+def export_runner_nir(runner, out_dir: str) -> str:
+    """Exporter for grasp_gym.utils.export (fn(runner, out_dir) -> path): <out_dir>/policy.nir of the actor."""
+    path = os.path.join(out_dir, "policy.nir")
+    export_nir(runner.alg.get_policy(), path)
+    return path
