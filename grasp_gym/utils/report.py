@@ -1,0 +1,163 @@
+"""The experiment report: curves as PNGs and results/README.md, drawn only from files under results/runs/."""
+from __future__ import annotations
+
+import json
+import os
+from collections import defaultdict
+
+from grasp_gym.utils.run_logs import first_reaching, read_csv
+
+# The paper's reported grasp success (its success figure and text), for the comparison table.
+PAPER_SUCCESS = {
+    "franka_grasp_snn": "≈ 80 %",
+    "franka_grasp_ann": "≈ 50 %",
+    "franka_grasp_snn_vanilla": "≈ 45 %",
+    "franka_grasp_ann_vanilla": "15–19 %",
+}
+LABELS = {
+    "franka_grasp_snn": "SNN + CRL",
+    "franka_grasp_ann": "ANN + CRL",
+    "franka_grasp_snn_vanilla": "SNN vanilla",
+    "franka_grasp_ann_vanilla": "ANN vanilla",
+}
+THRESHOLDS = (0.5, 0.7, 0.8, 0.9)
+
+
+def load_runs(runs_dir: str) -> dict:
+    """{task: [run dict with 'rows', 'eval', 'meta', 'name']}, from results/runs/<task>_seed<k>/."""
+    runs = defaultdict(list)
+    for name in sorted(os.listdir(runs_dir)) if os.path.isdir(runs_dir) else []:
+        folder = os.path.join(runs_dir, name)
+        meta_path = os.path.join(folder, "meta.json")
+        if not os.path.isfile(meta_path):
+            continue
+        with open(meta_path) as f:
+            meta = json.load(f)
+        run = {"name": name, "meta": meta, "rows": read_csv(os.path.join(folder, "scalars.csv")), "eval": None}
+        eval_path = os.path.join(folder, "eval.json")
+        if os.path.isfile(eval_path):
+            with open(eval_path) as f:
+                run["eval"] = json.load(f)
+        runs[meta["task"]].append(run)
+    return dict(runs)
+
+
+def _curve(runs: list, key: str):
+    """(env_steps, mean, std) over seeds, truncated to the shortest run."""
+    import numpy as np
+
+    series = [[r[key] if r[key] is not None else np.nan for r in run["rows"]] for run in runs]
+    length = min(len(s) for s in series)
+    values = np.array([s[:length] for s in series], dtype=float)
+    steps = np.array([r["env_steps"] for r in runs[0]["rows"][:length]], dtype=float)
+    return steps, np.nanmean(values, axis=0), np.nanstd(values, axis=0)
+
+
+def plot_curves(runs: dict, key: str, ylabel: str, path: str, scale: float = 1.0) -> None:
+    """One line per task (mean over seeds) with a ±std band, against env steps."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for task, task_runs in sorted(runs.items()):
+        steps, mean, std = _curve(task_runs, key)
+        ax.plot(steps / 1e6, scale * mean, label=f"{LABELS.get(task, task)} (n={len(task_runs)})")
+        ax.fill_between(steps / 1e6, scale * (mean - std), scale * (mean + std), alpha=0.2)
+    ax.set_xlabel("env steps (millions)")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_components(run: dict, path: str) -> None:
+    """Episode sums of each reward component of one run, with the curriculum's stage switch dashed."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = run["rows"]
+    steps = [r["env_steps"] / 1e6 for r in rows]
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for key in ("rew_prox_align", "rew_grip_geom", "rew_task", "rew_pose", "rew_pose_penalty"):
+        col = f"Episode/{key}"
+        if any(r.get(col) is not None for r in rows):
+            ax.plot(steps, [r.get(col) for r in rows], label=key[4:])
+    switch = next((r for r in rows if (r.get("Curriculum/stage") or 0) >= 1), None)
+    if switch is not None:
+        ax.axvline(switch["env_steps"] / 1e6, linestyle="--", color="k", label="stage II")
+    ax.set_xlabel("env steps (millions)")
+    ax.set_ylabel("episode sum")
+    ax.set_title(f"reward components — {run['name']}")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _fmt_time(row) -> str:
+    return "—" if row is None else f"{row['wall_s']:.0f} s"
+
+
+def readme_text(runs: dict, energy_md: str | None = None) -> str:
+    """results/README.md: paper vs ours, time to thresholds, provenance of every number."""
+    lines = ["# Results: the paper's 2×2 experiment on our stack", "",
+             "Every number here is read from `results/runs/*/` (written by `scripts/experiment.py`); regenerate this "
+             "page with `python scripts/experiment.py report`.", "",
+             "| config | paper | ours: grasp success (95 % CI) | lift success | episodes | seeds | env steps | card |",
+             "|---|---|---|---|---|---|---|---|"]
+    for task in [t for t in PAPER_SUCCESS if t in runs] + sorted(set(runs) - set(PAPER_SUCCESS)):
+        task_runs = runs[task]
+        evals = [r["eval"] for r in task_runs if r["eval"]]
+        if evals:
+            rates = ", ".join(f"{100 * e['grasp_rate']:.1f} % ({100 * e['grasp_ci'][0]:.1f}–{100 * e['grasp_ci'][1]:.1f})"
+                              for e in evals)
+            lifts = ", ".join(f"{100 * e['lift_rate']:.1f} %" for e in evals)
+            episodes = ", ".join(str(e["episodes"]) for e in evals)
+        else:
+            rates = lifts = episodes = "not evaluated"
+        steps = ", ".join(f"{r['rows'][-1]['env_steps'] / 1e6:.0f} M" for r in task_runs)
+        cards = ", ".join(sorted({r["meta"].get("card", "?") for r in task_runs}))
+        lines.append(f"| {LABELS.get(task, task)} | {PAPER_SUCCESS.get(task, '—')} | {rates} | {lifts} | {episodes} | "
+                     f"{len(task_runs)} | {steps} | {cards} |")
+    lines += ["", "Grasp success: the fraction of evaluation episodes (deterministic policy, randomized cube poses) "
+              "in which both pads held the cube, squeezing, for 10 consecutive decisions; lift: the same while the "
+              "cube was ≥ 4 cm above its rest height (docs/rewards.md).", "",
+              "## Wall-clock time to reach a training success rate", "",
+              "Training-time success (stochastic policy, mean of the last 5 iterations), wall-clock of collection + "
+              "update as logged by rsl-rl.", "",
+              "| run | " + " | ".join(f"{int(100 * t)} %" for t in THRESHOLDS) + " | concurrent runs |",
+              "|---|" + "---|" * (len(THRESHOLDS) + 1)]
+    for task, task_runs in sorted(runs.items()):
+        for run in task_runs:
+            cells = [_fmt_time(first_reaching(run["rows"], "Success/grasp", t)) for t in THRESHOLDS]
+            lines.append(f"| {run['name']} | " + " | ".join(cells) + f" | {run['meta'].get('concurrent_runs', 1)} |")
+    lines += ["", "![success](success_vs_steps.png)", "", "![return](return_vs_steps.png)", "",
+              "![components](reward_components.png)", ""]
+    if energy_md:
+        lines += ["## Energy of our trained policies", "", energy_md.strip(), ""]
+    return "\n".join(lines)
+
+
+def write_report(results_dir: str) -> str:
+    """Draw the three figures and write README.md under results_dir; return the README path."""
+    runs = load_runs(os.path.join(results_dir, "runs"))
+    if not runs:
+        raise FileNotFoundError(f"no runs with meta.json under {results_dir}/runs")
+    plot_curves(runs, "Success/grasp", "grasp success (training episodes, %)",
+                os.path.join(results_dir, "success_vs_steps.png"), scale=100.0)
+    plot_curves(runs, "Train/mean_reward", "mean episode return", os.path.join(results_dir, "return_vs_steps.png"))
+    snn = runs.get("franka_grasp_snn") or next(iter(runs.values()))
+    plot_components(snn[0], os.path.join(results_dir, "reward_components.png"))
+    energy_path = os.path.join(results_dir, "energy.md")
+    energy = open(energy_path).read() if os.path.isfile(energy_path) else None
+    path = os.path.join(results_dir, "README.md")
+    with open(path, "w") as f:
+        f.write(readme_text(runs, energy))
+    return path

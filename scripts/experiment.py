@@ -1,0 +1,154 @@
+"""The paper's 2x2 comparison (SNN/ANN x CRL/vanilla): train, evaluate, collect logs, draw, write results/README.md.
+
+python scripts/experiment.py run --seeds 1 2 --max_iterations 300 [--parallel 4]
+python scripts/experiment.py report                 # redraw results/*.png and results/README.md from results/runs/
+"""
+import argparse
+import glob
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+from grasp_gym import GRASP_GYM_ROOT_DIR
+from grasp_gym.utils.report import write_report
+from grasp_gym.utils.run_logs import scalar_rows, write_csv
+
+TASKS = ["franka_grasp_snn", "franka_grasp_ann", "franka_grasp_snn_vanilla", "franka_grasp_ann_vanilla"]
+SCRIPTS = os.path.join(GRASP_GYM_ROOT_DIR, "scripts")
+
+
+def parse_args(argv=None):
+    """Command-line flags."""
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="mode", required=True)
+    run = sub.add_parser("run", help="train + evaluate every task x seed, then report")
+    run.add_argument("--tasks", nargs="+", default=TASKS)
+    run.add_argument("--seeds", nargs="+", type=int, default=[1])
+    run.add_argument("--max_iterations", type=int, default=300, help="same env-step budget for every config")
+    run.add_argument("--max_seconds", type=float, default=None, help="stop a run with Ctrl-C after this (saves)")
+    run.add_argument("--parallel", type=int, default=1, help="training runs at once on the device")
+    run.add_argument("--num_envs", type=int, default=None)
+    run.add_argument("--eval_episodes", type=int, default=1000)
+    run.add_argument("--set", dest="overrides", action="append", default=[], help="passed to train.py")
+    for q in (run, sub.add_parser("report", help="redraw figures and README from results/runs")):
+        q.add_argument("--results_dir", default=os.path.join(GRASP_GYM_ROOT_DIR, "results"))
+    args = p.parse_args(argv)
+    if args.mode == "run":
+        if args.parallel < 1 or args.max_iterations < 1 or args.eval_episodes < 1:
+            p.error("--parallel, --max_iterations and --eval_episodes must be positive")
+        unknown = sorted(set(args.tasks) - set(_registered_tasks()))
+        if unknown:
+            p.error(f"unknown tasks {unknown}; registered: {', '.join(_registered_tasks())}")
+    return args
+
+
+def _registered_tasks():
+    import grasp_gym.envs  # noqa: F401
+
+    from grasp_gym.utils.task_registry import task_registry
+
+    return task_registry.task_names
+
+
+def _experiment_name(task):
+    from grasp_gym.utils.task_registry import task_registry
+
+    return task_registry.get_cfgs(task)[1].runner.experiment_name
+
+
+def _train_command(args, task, seed, run_name):
+    cmd = [sys.executable, os.path.join(SCRIPTS, "train.py"), f"--task={task}", f"--seed={seed}",
+           f"--run_name={run_name}", f"--max_iterations={args.max_iterations}", "--headless"]
+    if args.num_envs:
+        cmd.append(f"--num_envs={args.num_envs}")
+    for item in args.overrides:
+        cmd += ["--set", item]
+    return cmd
+
+
+def train_all(args, stamp):
+    """Launch the training runs, at most args.parallel at once; Ctrl-C each after max_seconds."""
+    jobs = [(task, seed) for seed in args.seeds for task in args.tasks]
+    running, done = [], []
+    while jobs or running:
+        while jobs and len(running) < args.parallel:
+            task, seed = jobs.pop(0)
+            run_name = f"exp{stamp}_seed{seed}"
+            log = open(os.path.join(args.results_dir, f"train_{task}_seed{seed}.log"), "w")
+            proc = subprocess.Popen(_train_command(args, task, seed, run_name), stdout=log, stderr=subprocess.STDOUT)
+            running.append((proc, task, seed, run_name, time.time(), log))
+            print(f"[experiment] started {task} seed {seed}")
+        for item in list(running):
+            proc, task, seed, run_name, start, log = item
+            if proc.poll() is None and args.max_seconds and time.time() - start > args.max_seconds:
+                proc.send_signal(signal.SIGINT)  # train.py saves a checkpoint on Ctrl-C
+                proc.wait()
+            if proc.poll() is not None:
+                log.close()
+                running.remove(item)
+                done.append((task, seed, run_name, proc.returncode, len(args.tasks) * len(args.seeds)))
+                print(f"[experiment] finished {task} seed {seed} (exit {proc.returncode})")
+        time.sleep(1.0)
+    return done, min(args.parallel, len(args.tasks) * len(args.seeds))
+
+
+def collect(args, task, seed, run_name, concurrent):
+    """Copy one run's CSV, configs, final checkpoint and evaluation into results/runs/<task>_seed<seed>/."""
+    matches = sorted(glob.glob(os.path.join(GRASP_GYM_ROOT_DIR, "logs", _experiment_name(task), f"*_{run_name}")))
+    if not matches:
+        raise FileNotFoundError(f"no run folder for {task} {run_name} under logs/")
+    run_dir = matches[-1]
+    models = sorted(glob.glob(os.path.join(run_dir, "model_*.pt")), key=lambda p: int(p.rsplit("_", 1)[1][:-3]))
+    if not models:
+        raise FileNotFoundError(f"{run_dir} has no checkpoint")
+    out = os.path.join(args.results_dir, "runs", f"{task}_seed{seed}")
+    os.makedirs(out, exist_ok=True)
+    import yaml
+
+    with open(os.path.join(run_dir, "env_cfg.yaml")) as f:
+        num_envs = yaml.safe_load(f)["env"]["num_envs"]
+    with open(os.path.join(run_dir, "train_cfg.yaml")) as f:
+        steps_per_env = yaml.safe_load(f)["runner"]["num_steps_per_env"]
+    write_csv(scalar_rows(run_dir, num_envs, steps_per_env), os.path.join(out, "scalars.csv"))
+    for name in ("env_cfg.yaml", "train_cfg.yaml"):
+        shutil.copy(os.path.join(run_dir, name), out)
+    shutil.copy(models[-1], os.path.join(out, "model_final.pt"))
+    play = [sys.executable, os.path.join(SCRIPTS, "play.py"), f"--task={task}", f"--load_run={run_dir}",
+            f"--episodes={args.eval_episodes}", f"--num_envs={min(args.eval_episodes, 1000)}", "--headless"]
+    subprocess.run(play, check=True)
+    shutil.copy(os.path.join(run_dir, "eval.json"), os.path.join(out, "eval.json"))
+    import torch
+
+    card = torch.cuda.get_device_name(0) if torch.cuda.is_available() else "cpu"
+    meta = {"task": task, "seed": seed, "run_dir": os.path.relpath(run_dir, GRASP_GYM_ROOT_DIR), "card": card,
+            "checkpoint": os.path.basename(models[-1]), "concurrent_runs": concurrent,
+            "max_iterations": args.max_iterations, "overrides": args.overrides}
+    with open(os.path.join(out, "meta.json"), "w") as f:
+        json.dump(meta, f, indent=1)
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    os.makedirs(args.results_dir, exist_ok=True)
+    if args.mode == "run":
+        stamp = time.strftime("%m%d%H%M")
+        done, concurrent = train_all(args, stamp)
+        for task, seed, run_name, code, _ in done:
+            try:
+                collect(args, task, seed, run_name, concurrent)
+            except (FileNotFoundError, subprocess.CalledProcessError) as err:
+                print(f"[experiment] {task} seed {seed}: {err}", file=sys.stderr)
+    try:
+        print(f"[experiment] wrote {write_report(args.results_dir)}")
+    except FileNotFoundError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

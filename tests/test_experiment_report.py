@@ -1,0 +1,54 @@
+"""Experiment bookkeeping: TensorBoard scalars -> CSV rows, time-to-threshold, figures and results README."""
+import json
+import os
+
+from torch.utils.tensorboard import SummaryWriter
+
+from grasp_gym.utils.report import write_report
+from grasp_gym.utils.run_logs import first_reaching, read_csv, scalar_rows, write_csv
+
+
+def _write_events(folder, successes):
+    """A real event file as rsl-rl's logger writes it: 1 s collection + 0.5 s update per iteration."""
+    writer = SummaryWriter(log_dir=folder)
+    for it, s in enumerate(successes):
+        writer.add_scalar("Perf/collection_time", 1.0, it)
+        writer.add_scalar("Perf/learning_time", 0.5, it)
+        writer.add_scalar("Success/grasp", s, it)
+        writer.add_scalar("Train/mean_reward", 10.0 * s, it)
+        writer.add_scalar("Episode/rew_task", 5.0 * s, it)
+        writer.add_scalar("Curriculum/stage", 0.0 if it < 3 else 1.0, it)
+    writer.close()
+
+
+def test_rows_wall_clock_and_threshold(tmp_path):
+    _write_events(str(tmp_path), [0.0, 0.2, 0.4, 0.6, 0.8, 0.9, 0.9])
+    rows = scalar_rows(str(tmp_path), num_envs=10, steps_per_env=24)
+    assert [r["iteration"] for r in rows] == list(range(7))
+    assert rows[3]["env_steps"] == 4 * 10 * 24
+    assert rows[3]["wall_s"] == 6.0  # four iterations of 1.5 s
+    # mean of the last 2 values reaches 0.7 at iteration 4 ((0.6 + 0.8) / 2)
+    assert first_reaching(rows, "Success/grasp", 0.7, window=2)["iteration"] == 4
+    assert first_reaching(rows, "Success/grasp", 0.95, window=2) is None
+    write_csv(rows, str(tmp_path / "s.csv"))
+    back = read_csv(str(tmp_path / "s.csv"))
+    assert back[4]["Success/grasp"] == rows[4]["Success/grasp"] and back[4]["Success/lift"] is None
+
+
+def test_report_draws_figures_and_table(tmp_path):
+    runs = tmp_path / "runs"
+    for task, curve, rate in (("franka_grasp_snn", [0.1, 0.5, 0.9], 0.912), ("franka_grasp_ann", [0.1, 0.2, 0.4], 0.4)):
+        folder = runs / f"{task}_seed1"
+        folder.mkdir(parents=True)
+        events = tmp_path / f"ev_{task}"
+        _write_events(str(events), curve)
+        write_csv(scalar_rows(str(events), 8192, 24), str(folder / "scalars.csv"))
+        (folder / "meta.json").write_text(json.dumps({"task": task, "seed": 1, "card": "TEST CARD"}))
+        (folder / "eval.json").write_text(json.dumps({"episodes": 1000, "grasp_rate": rate, "grasp_ci": [rate - 0.02,
+                                                      rate + 0.02], "lift_rate": 0.0}))
+    readme = write_report(str(tmp_path))
+    text = open(readme).read()
+    assert "| SNN + CRL | ≈ 80 % | 91.2 % (89.2–93.2)" in text
+    assert "| ANN + CRL | ≈ 50 % | 40.0 %" in text and "TEST CARD" in text
+    for png in ("success_vs_steps.png", "return_vs_steps.png", "reward_components.png"):
+        assert os.path.getsize(tmp_path / png) > 1000
