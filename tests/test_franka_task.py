@@ -84,8 +84,8 @@ def test_ee_delta_moves_the_grip_site_by_that_delta(grasp_env):
         env.step(torch.zeros(8, 7))
     start = env.sim.site_xpos[:, env.site_ids["grip_site"]].clone()
     actions = torch.zeros(8, 7)
-    actions[:, 0], actions[:, 2] = 0.5, -0.25  # +1.0 cm in x, -0.5 cm in z at pos_scale 0.02 m
-    commanded = torch.tensor([0.5, 0.0, -0.25]) * env.cfg.control.pos_scale
+    commanded = torch.tensor([0.010, 0.0, -0.005])  # m: +1 cm in x, -0.5 cm in z
+    actions[:, 0:3] = commanded / env.cfg.control.pos_scale
     env._pre_physics_step(actions)
     for _ in range(15):  # let the position actuators settle on the IK targets (0.3 s)
         env.sim.step()

@@ -10,6 +10,8 @@ from grasp_gym.envs.franka.franka_grasp_config import (
     FrankaLiftCfg,
     FrankaLiftCfgPPO,
 )
+from grasp_gym.envs.franka.franka_reach import FrankaReach
+from grasp_gym.envs.franka.franka_reach_config import FrankaReachCfg, FrankaReachCfgPPO
 from grasp_gym.utils.task_registry import task_registry
 
 task_registry.register("franka_grasp_snn", FrankaGrasp, FrankaGraspCfg(), FrankaGraspCfgPPO())
@@ -17,3 +19,4 @@ task_registry.register("franka_grasp_ann", FrankaGrasp, FrankaGraspCfg(), Franka
 task_registry.register("franka_grasp_snn_vanilla", FrankaGrasp, FrankaGraspVanillaCfg(), FrankaGraspSnnVanillaCfgPPO())
 task_registry.register("franka_grasp_ann_vanilla", FrankaGrasp, FrankaGraspVanillaCfg(), FrankaGraspAnnVanillaCfgPPO())
 task_registry.register("franka_lift_snn", FrankaGrasp, FrankaLiftCfg(), FrankaLiftCfgPPO())
+task_registry.register("franka_reach_snn", FrankaReach, FrankaReachCfg(), FrankaReachCfgPPO())

@@ -64,6 +64,7 @@ class WarpSim:
         self._make_views()
         self.physics_graph = None
         self.kinematics_graph = None
+        self.reset_graph = None
         if self.is_cuda and sim_cfg.use_cuda_graph:
             self._capture_graphs()
 
@@ -92,6 +93,10 @@ class WarpSim:
     def _kinematics(self) -> None:
         mjw.kinematics(self.model, self.data)
 
+    def _reset(self) -> None:
+        # reads the fixed mask array, so the launch sequence can be captured once
+        mjw.reset_data(self.model, self.data, self._reset_mask_wp)
+
     def _capture_graphs(self) -> None:
         """Capture the decimated physics step and the kinematics pass as CUDA graphs (fallback: eager)."""
         if not wp.is_mempool_enabled(self.wp_device):
@@ -107,9 +112,13 @@ class WarpSim:
                 with wp.ScopedCapture() as cap:
                     self._kinematics()
                 self.kinematics_graph = cap.graph
+                self._reset()  # mask all False: compiles the reset kernels, changes nothing
+                with wp.ScopedCapture() as cap:
+                    self._reset()
+                self.reset_graph = cap.graph
             except Exception as err:  # noqa: BLE001 - any capture failure falls back to eager launches
                 warnings.warn(f"CUDA graph capture failed ({err}); running physics eagerly")
-                self.physics_graph = self.kinematics_graph = None
+                self.physics_graph = self.kinematics_graph = self.reset_graph = None
             self.qpos.copy_(qpos)
             self.qvel.copy_(qvel)
 
@@ -133,7 +142,10 @@ class WarpSim:
         """Reset the worlds where mask is True to the given state (full-batch tensors; others untouched)."""
         self._reset_mask.copy_(mask)
         with wp.ScopedDevice(self.wp_device):
-            mjw.reset_data(self.model, self.data, self._reset_mask_wp)
+            if self.reset_graph is not None:
+                wp.capture_launch(self.reset_graph, stream=self._stream)
+            else:
+                self._reset()
         m = mask.unsqueeze(-1)
         self.qpos.copy_(torch.where(m, qpos, self.qpos))
         self.qvel.copy_(torch.where(m, qvel, self.qvel))
@@ -161,15 +173,20 @@ class WarpSim:
                 overflow_message(self.nconmax, self.njmax, self.num_worlds, nacon, int(nefc.max().item()))
             )
 
-    def pair_contact(self, geom_a: int, geom_b: int, max_dist: float = 0.0) -> torch.Tensor:
-        """Per-world bool: a contact between geoms a and b (either order) with distance <= max_dist (m)."""
-        valid = torch.arange(self.naconmax, device=self.torch_device) < self.nacon[0]
-        g = self.contact_geom
-        hit = ((g[:, 0] == geom_a) & (g[:, 1] == geom_b)) | ((g[:, 0] == geom_b) & (g[:, 1] == geom_a))
-        hit = hit & valid & (self.contact_dist <= max_dist)
-        out = torch.zeros(self.num_worlds, dtype=torch.int32, device=self.torch_device)
-        out.index_add_(0, self.contact_worldid.long().clamp(0, self.num_worlds - 1), hit.int())
-        return out > 0
+    def contacts_with(self, geoms: list, other: int, max_dist: float = 0.0) -> torch.Tensor:
+        """(num_worlds, len(geoms)) bool: geoms[k] touches geom `other` (distance <= max_dist, m)."""
+        n = self.num_worlds
+        valid = (torch.arange(self.naconmax, device=self.torch_device) < self.nacon[0]) & (
+            self.contact_dist <= max_dist
+        )
+        g0, g1 = self.contact_geom[:, 0], self.contact_geom[:, 1]
+        world = self.contact_worldid.long().clamp(0, n - 1)
+        out = torch.zeros(len(geoms), n + 1, device=self.torch_device)
+        for k, geom in enumerate(geoms):
+            hit = valid & (((g0 == geom) & (g1 == other)) | ((g0 == other) & (g1 == geom)))
+            # plain scatter (no atomics): every non-hit writes 0 into the spare slot n
+            out[k].scatter_(0, torch.where(hit, world, n), hit.float())
+        return out[:, :n].t() > 0
 
     def name_to_id(self, obj_type: mujoco.mjtObj, name: str) -> int:
         """MuJoCo id of a named object; a clear error if the scene lacks it."""

@@ -107,7 +107,7 @@ class BaseTask(VecEnv):
         if self.common_step_counter % self.cfg.sim.overflow_check_interval == 0:
             self._check_contact_capacity()
         self.reset_envs(self.reset_buf)
-        self._compute_derived()
+        self._compute_derived(after_reset=True)
         self.obs_buf = self.compute_observations()
         self.extras["episode"] = self.episode_stats.log_dict(self.common_step_counter, self._step_log)
         self.extras["log"] = self.extras["episode"]
@@ -202,7 +202,7 @@ class BaseTask(VecEnv):
     def _pre_physics_step(self, actions: torch.Tensor) -> None:
         raise NotImplementedError(f"{type(self).__name__} must write actions into self.sim.ctrl")
 
-    def _compute_derived(self) -> None:
+    def _compute_derived(self, after_reset: bool = False) -> None:
         """Derived quantities (poses, distances, contacts) shared by rewards and observations."""
 
     def _termination(self) -> torch.Tensor:

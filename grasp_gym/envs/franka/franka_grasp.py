@@ -96,9 +96,14 @@ class FrankaGrasp(BaseTask):
         self.sim.ctrl[:, self.finger_act] = 0.5 * (grip + 1.0) * self.finger_max
 
     # ------------------------------------------------------------------ derived state
-    def _compute_derived(self) -> None:
+    def _compute_derived(self, after_reset: bool = False) -> None:
         sim = self.sim
-        contacts = (sim.pair_contact(self.left_pad, self.cube_geom), sim.pair_contact(self.right_pad, self.cube_geom))
+        if after_reset and self.geo is not None:
+            # contacts do not change in a reset (the reset worlds start apart from the cube): reuse them
+            contacts = (self.geo.left_contact & ~self.reset_buf, self.geo.right_contact & ~self.reset_buf)
+        else:
+            pads = sim.contacts_with([self.left_pad, self.right_pad], self.cube_geom)
+            contacts = (pads[:, 0], pads[:, 1])
         self.geo = compute_geometry(
             sim, self.site_ids, self.finger_qadr, self.finger_act, self.cube_qadr, contacts, self.cfg.rewards,
             self.cube_half, self.cube_rest_z,
@@ -134,6 +139,12 @@ class FrankaGrasp(BaseTask):
         return qpos, self.default_qvel.expand(n, -1), ctrl
 
     def _on_reset(self, mask: torch.Tensor) -> None:
+        # outcome of the episodes ending now, kept before it is cleared (valid where dones; read by evaluation)
+        self.extras["final"] = {
+            "grasp_success": self.grasp_success.clone(),
+            "lift_success": self.lift_success.clone(),
+            "time_to_grasp": self.time_to_grasp.clone(),  # decisions, -1 = never
+        }
         self.grasp_streak.masked_fill_(mask, 0)
         self.grasp_success.masked_fill_(mask, False)
         self.lift_success.masked_fill_(mask, False)

@@ -20,8 +20,8 @@ class FrankaGraspCfg(BaseTaskCfg):
         fall_margin = 0.05  # m below the table top: the cube left the table
 
     class sim(BaseTaskCfg.sim):
-        dt = 0.005
-        decimation = 4
+        dt = 0.01  # s: the model is tuned stable at 5-10 ms (resources/robots/franka/README.md)
+        decimation = 2  # 50 Hz decisions; half the physics steps of dt 0.005 x 4 for the same control rate
 
     class init_state(BaseTaskCfg.init_state):
         joint_noise = 0.1  # rad
@@ -29,7 +29,7 @@ class FrankaGraspCfg(BaseTaskCfg):
 
     class control(BaseTaskCfg.control):
         mode = "ee"  # "ee": dpos(3) + daxis-angle(3) + gripper(1); "joint": 7 joint deltas + 2 fingers
-        pos_scale = 0.02  # m per decision at |a| = 1
+        pos_scale = 0.05  # m of IK target per decision at |a| = 1 (the arm tracks ~1/3 of it per decision)
         rot_scale = 0.10  # rad per decision at |a| = 1
         joint_scale = 0.05  # rad per decision at |a| = 1 (joint mode)
         ik_damping = 0.05  # damped least squares lambda
@@ -74,14 +74,16 @@ class FrankaGraspCfg(BaseTaskCfg):
             action_rate = 0.0
 
         # coefficients named as in the paper
-        alpha = [1.0, 0.5, 1.0, 0.5]
-        kappa = [10.0, 20.0, 10.0, 20.0]
-        beta = [0.25, 0.5, 0.5]
-        xi = [50.0, 20.0, 50.0]
+        # tuned: kappa wide enough that the start (d ~ 0.5 m) still has a gradient; the grip-geometry terms,
+        # which can be satisfied far from the cube, kept small against proximity and the task reward
+        alpha = [1.0, 1.0, 2.0, 1.0]
+        kappa = [3.0, 5.0, 10.0, 5.0]
+        beta = [0.1, 0.3, 0.5]
+        xi = [50.0, 10.0, 50.0]
         gamma = 1.0
         varsigma = 5.0
-        delta = [0.5, 0.5]
-        vartheta = [5.0, 1.0, 1.0]
+        delta = [0.25, 0.25]
+        vartheta = [3.0, 1.0, 1.0]
         penalty_lambda = 0.1
         g_open = 0.08  # m, g* while approaching (fully open)
         close_radius = 0.02  # m, within this the target opening g* becomes the cube width
@@ -95,8 +97,8 @@ class FrankaGraspCfg(BaseTaskCfg):
     class curriculum(BaseTaskCfg.curriculum):
         enabled = True
         stages = [
-            {"until_step": 2000, "weights": {"prox_align": 1.0, "grip_geom": 0.3, "task": 0.3, "pose": 1.0}},
-            {"until_step": None, "weights": {"prox_align": 0.5, "grip_geom": 1.0, "task": 1.0, "pose": 0.5}},
+            {"until_step": 2000, "weights": {"prox_align": 1.0, "grip_geom": 0.3, "task": 0.5, "pose": 1.0}},
+            {"until_step": None, "weights": {"prox_align": 0.7, "grip_geom": 1.0, "task": 1.0, "pose": 0.5}},
         ]
         blend_steps = 0
 
