@@ -54,6 +54,8 @@ class WarpSim:
         self.is_cuda = self.wp_device.is_cuda
         with wp.ScopedDevice(self.wp_device):
             self.model = mjw.put_model(mjm)
+            # hitting the solver's iteration cap is expected with few iterations: warn only about lost data
+            self.model.opt.warn_overflow = _CAPACITY_BITS
             self.data = mjw.make_data(mjm, nworld=num_worlds, nconmax=self.nconmax, njmax=self.njmax)
         if self.is_cuda:
             # torch and warp share warp's stream, so ctrl writes and the captured graph are ordered
