@@ -12,6 +12,8 @@ import re
 import numpy as np
 import torch
 
+from grasp_gym import GRASP_GYM_LOG_DIR
+
 _SCALARS = (bool, int, float, str, bytes, list, tuple, dict, set, type(None))
 
 # Top-level keys of the rsl-rl-lib 5 OnPolicyRunner dict (the runner section is flattened into these).
@@ -225,6 +227,18 @@ def set_seed(seed: int) -> int:
 
 
 # ----------------------------------------------------------------------------------------------- command line
+class _OneLineParser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one line on stderr (exit 2) instead of the usage block."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def log_root() -> str:
+    """Folder holding logs/<experiment>/<run>: $GRASP_GYM_LOG_DIR if set (tests, clusters), else <repo>/logs."""
+    return os.environ.get("GRASP_GYM_LOG_DIR") or GRASP_GYM_LOG_DIR
+
+
 def _positive_int(text: str) -> int:
     """argparse type: an integer >= 1."""
     try:
@@ -255,7 +269,8 @@ def _override_arg(text: str) -> str:
 
 def get_args(custom_parameters: list[dict] | None = None, argv: list[str] | None = None) -> argparse.Namespace:
     """Parse the legged_gym-style command line (argv None = sys.argv) plus custom_parameters and --set overrides."""
-    parser = argparse.ArgumentParser(description="grasp_gym")
+    parser = _OneLineParser(description="grasp_gym", epilog="Runs live in $GRASP_GYM_LOG_DIR/<experiment_name>/"
+                            "<date>_<run_name>/ (GRASP_GYM_LOG_DIR defaults to the repo's logs/).")
     parser.add_argument("--task", type=str, default="franka_grasp_snn", help="registered task name")
     parser.add_argument("--num_envs", type=_positive_int, default=None, help="number of parallel envs")
     parser.add_argument("--seed", type=int, default=None, help="random seed (-1 = random)")

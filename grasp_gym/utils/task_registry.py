@@ -18,6 +18,7 @@ from grasp_gym.utils.helpers import (
     class_to_dict,
     get_args,
     get_load_path,
+    log_root as default_log_root,
     parse_device,
     set_seed,
     train_cfg_to_runner_dict,
@@ -122,8 +123,8 @@ class TaskRegistry:
         return env, env_cfg
 
     def make_alg_runner(self, env, name: str | None = None, args=None, train_cfg=None, log_root="default") -> tuple:
-        """Build the rsl-rl runner for env (log_root None = no logs, "default" = logs/<experiment>); returns
-        (runner, train_cfg)."""
+        """Build the rsl-rl runner for env (log_root None = no logs, "default" = helpers.log_root()/<experiment>,
+        i.e. $GRASP_GYM_LOG_DIR or the repo's logs/); returns (runner, train_cfg)."""
         args = _default_args() if args is None else args
         if train_cfg is None:
             name = name or args.task
@@ -132,7 +133,7 @@ class TaskRegistry:
         if train_cfg.seed == -1 and self.last_seed is not None:
             train_cfg.seed = self.last_seed  # record the seed actually drawn
         runner_cfg = train_cfg.runner
-        experiment_root = os.path.join(GRASP_GYM_ROOT_DIR, "logs", runner_cfg.experiment_name)
+        experiment_root = os.path.join(default_log_root(), runner_cfg.experiment_name)
         if log_root is None:
             log_dir = None
         else:

@@ -23,8 +23,9 @@ class BaseTaskCfg(BaseConfig):
         solver = "newton"
         iterations = 4
         ls_iterations = 8
-        nconmax = 24  # contacts per world (mujoco_warp allocates nconmax * nworld)
-        njmax = 96  # constraint rows per world
+        nconmax = 24  # contacts per world on average (mujoco_warp pools nconmax * nworld for all worlds)
+        njmax = 192  # constraint rows per world, a hard per-world cap: an H100 run overflowed 96; a CPU soak
+        # of random extreme actions peaked at 69
         use_cuda_graph = True  # capture the decimated physics step as one CUDA graph
         gravity = [0.0, 0.0, -9.81]  # m/s^2
         overflow_check_interval = 100  # env steps between contact-capacity checks (one host sync each)

@@ -1,0 +1,123 @@
+"""Evaluate a trained run: success table with Wilson 95 % intervals, <run>/eval.json, optional MP4 and exports.
+
+    python scripts/play.py --task=franka_grasp_snn [--load_run RUN] [--checkpoint IT] [--episodes 1000]
+        [--num_envs N] [--video [--video_envs 1] [--video_steps N]] [--export [jit,onnx]] [--set env.x=...]
+
+Runs are looked up in $GRASP_GYM_LOG_DIR/<experiment_name>/ (default: the repo's logs/), latest run and highest
+checkpoint unless named. The policy acts deterministically (the actor's mean action).
+"""
+import json
+import os
+import sys
+
+from grasp_gym.utils.export import DEFAULT_FORMATS, parse_formats
+from grasp_gym.utils.helpers import _positive_int, get_args, get_load_path, log_root, update_cfg_from_args
+from grasp_gym.utils.video import select_gl_backend
+
+PLAY_NUM_ENVS = 1000  # worlds on a GPU; on the CPU the task's env.cpu_num_envs caps it (see update_cfg_from_args)
+
+PLAY_PARAMETERS = [
+    {"name": "--episodes", "type": _positive_int, "default": 1000, "help": "episodes to evaluate (default 1000)"},
+    {"name": "--video", "action": "store_true", "default": False, "help": "write an MP4 into the run folder"},
+    {"name": "--video_envs", "type": _positive_int, "default": 1, "help": "worlds shown in the video, tiled"},
+    {"name": "--video_steps", "type": _positive_int, "default": None, "help": "decisions filmed (default 1 episode)"},
+    {"name": "--export", "nargs": "?", "const": DEFAULT_FORMATS, "default": None, "metavar": "FORMATS",
+     "help": f"export the actor into <run>/exported/ (comma list, default {DEFAULT_FORMATS})"},
+    {"name": "--no_progress", "action": "store_true", "default": False, "help": "no progress bars"},
+]
+
+
+def resolve_checkpoint(args, train_cfg) -> str:
+    """Path of the checkpoint to play (FileNotFoundError saying where it looked)."""
+    runner = train_cfg.runner
+    root = os.path.join(log_root(), runner.experiment_name)
+    load_run = -1 if args.load_run is None else args.load_run
+    checkpoint = -1 if args.checkpoint is None else args.checkpoint
+    return get_load_path(root, load_run, checkpoint)
+
+
+def _write_json(path: str, data: dict) -> None:
+    """Write data as JSON via a temporary file, so a failed write leaves the old file whole."""
+    partial = path + ".partial"
+    try:
+        with open(partial, "w") as f:
+            json.dump(data, f, indent=2)
+        os.replace(partial, path)
+    except OSError as err:
+        if os.path.exists(partial):
+            os.remove(partial)
+        raise type(err)(f"cannot write {path}: {err.strerror or err}") from None
+
+
+def play(args) -> dict:
+    """Load the run's checkpoint, export / evaluate / film as asked; returns the evaluation result."""
+    formats = parse_formats(args.export) if args.export is not None else []  # bad format: fail before any work
+    progress = not args.no_progress
+    backend = select_gl_backend() if args.video else None  # before anything imports mujoco
+    import grasp_gym.envs  # noqa: F401  (registers the tasks; imports mujoco)
+    from grasp_gym.utils.evaluation import evaluate_policy, format_table
+    from grasp_gym.utils.export import export_policy
+    from grasp_gym.utils.task_registry import task_registry
+    from grasp_gym.utils.video import make_renderer, record_video
+
+    env_cfg, train_cfg = task_registry.get_cfgs(args.task)
+    args.resume = False  # play loads the checkpoint itself, without creating a run folder
+    update_cfg_from_args(None, train_cfg, args)
+    path = resolve_checkpoint(args, train_cfg)
+    run_dir, stem = os.path.dirname(path), os.path.splitext(os.path.basename(path))[0]
+    if args.num_envs is not None and args.num_envs > args.episodes:
+        print(f"[play] --num_envs {args.num_envs} > --episodes {args.episodes}: using {args.episodes} envs")
+        args.num_envs = args.episodes
+    if args.num_envs is None:
+        env_cfg.env.num_envs = min(PLAY_NUM_ENVS, args.episodes)
+    env, env_cfg = task_registry.make_env(name=args.task, args=args, env_cfg=env_cfg)
+    if args.video:
+        if args.video_envs > env.num_envs:
+            raise ValueError(f"--video_envs {args.video_envs} > the {env.num_envs} envs of this run")
+        make_renderer(env, range(args.video_envs)).close()  # camera, size and GL fail now, not after the evaluation
+    runner, _ = task_registry.make_alg_runner(env=env, name=args.task, args=args, log_root=None)
+    print(f"[play] {args.task}: loading {path}")
+    runner.load(path, map_location=str(args.rl_device))
+    policy = runner.get_inference_policy(device=env.device)
+
+    if formats:
+        for name, written in export_policy(runner, os.path.join(run_dir, "exported"), formats).items():
+            print(f"[play] exported {name}: {written}")
+
+    rounds = -(-args.episodes // env.num_envs)
+    print(f"[play] evaluating {args.episodes} episodes on {env.num_envs} envs ({env.device}), up to {rounds} "
+          f"episode(s) per env of {env.max_episode_length} decisions")
+    result = evaluate_policy(env, policy, args.episodes, progress=progress)
+    result.update({"task": args.task, "checkpoint": path, "iteration": runner.current_learning_iteration,
+                   "device": str(env.device)})
+    print(format_table(result))
+    eval_path = os.path.join(run_dir, "eval.json")
+    _write_json(eval_path, result)
+    print(f"[play] wrote {eval_path}")
+
+    if args.video:
+        video_path = os.path.join(run_dir, f"play_{stem}.mp4")
+        info = record_video(env, policy, video_path, env_ids=range(args.video_envs), num_steps=args.video_steps,
+                            progress=progress)
+        print(f"[play] wrote {video_path}: {info['frames']} frames at {info['fps']:g} fps of env(s) "
+              f"{info['envs']}, camera '{info['camera']}', MUJOCO_GL={backend}")
+    return result
+
+
+def main(argv=None) -> int:
+    """Entry point with one-line errors for bad input."""
+    args = get_args(PLAY_PARAMETERS, argv=argv)
+    try:
+        play(args)
+    except (ValueError, KeyError, FileNotFoundError, OSError, RuntimeError) as err:
+        message = err.args[0] if isinstance(err, KeyError) and err.args else err
+        print(f"error: {message}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("\n[play] interrupted", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
