@@ -177,3 +177,11 @@ def test_missing_nir_gives_install_hint(tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "nir", None)  # makes `import nir` raise ImportError
     with pytest.raises(ImportError, match=r"pip install -e \.\[nir\]"):
         export_nir(model, tmp_path / "p.nir")
+
+
+def test_play_export_formats_include_nir(tmp_path):
+    """--export nir goes through the same exporter table as jit/onnx."""
+    from grasp_gym.utils.export import EXPORTERS, parse_formats
+
+    assert parse_formats("jit,nir") == ["jit", "nir"]
+    assert EXPORTERS["nir"].__name__ == "_export_nir"

@@ -31,9 +31,16 @@ def _export_onnx(runner, out_dir: str) -> str:
     return path
 
 
-# Extension point: format name -> fn(runner, out_dir) -> written path. A new format (e.g. "nir") is one entry
-# here (or register_exporter at import time); --export then accepts it and the error message lists it.
-EXPORTERS: dict[str, Callable] = {"jit": _export_jit, "onnx": _export_onnx}
+def _export_nir(runner, out_dir: str) -> str:
+    """NIR graph of the spiking actor (policy.nir), for neuromorphic toolchains; needs the 'nir' extra."""
+    from grasp_gym.modules.nir_export import export_runner_nir
+
+    return export_runner_nir(runner, out_dir)
+
+
+# Extension point: format name -> fn(runner, out_dir) -> written path. A new format is one entry here (or
+# register_exporter at import time); --export then accepts it and the error message lists it.
+EXPORTERS: dict[str, Callable] = {"jit": _export_jit, "onnx": _export_onnx, "nir": _export_nir}
 
 
 def register_exporter(name: str, fn: Callable) -> None:
