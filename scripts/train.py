@@ -3,14 +3,23 @@ import os
 import sys
 
 import grasp_gym.envs  # noqa: F401  (registers the tasks)
+from grasp_gym.utils.distributed import configure_distributed
 from grasp_gym.utils.helpers import get_args
 from grasp_gym.utils.task_registry import task_registry
+
+TRAIN_FLAGS = [
+    {"name": "--distributed", "action": "store_true", "default": False,
+     "help": "multi-GPU under torchrun: one rank per GPU (cuda:LOCAL_RANK), num_envs per rank, rank 0 logs"},
+]
 
 
 def train(args) -> str:
     """Build the env and runner from args, learn for max_iterations, return the run folder."""
+    dist = configure_distributed(args)
     env, _ = task_registry.make_env(name=args.task, args=args)
-    runner, train_cfg = task_registry.make_alg_runner(env=env, name=args.task, args=args)
+    # rsl-rl all-reduces gradients over ranks itself (WORLD_SIZE > 1); only rank 0 writes a run folder
+    runner, train_cfg = task_registry.make_alg_runner(env=env, name=args.task, args=args,
+                                                      log_root="default" if dist.is_main else None)
     log_dir = runner.logger.log_dir
     print(f"[train] {args.task}: {env.num_envs} envs on {env.device}, {train_cfg.runner.max_iterations} iterations, "
           f"logging to {log_dir}")
@@ -27,7 +36,7 @@ def train(args) -> str:
 
 def main(argv=None) -> int:
     """Entry point with one-line errors for bad input."""
-    args = get_args(argv=argv)
+    args = get_args(TRAIN_FLAGS, argv=argv)
     try:
         train(args)
     except (ValueError, KeyError, FileNotFoundError, OSError) as err:

@@ -118,7 +118,10 @@ class TaskRegistry:
         env_cfg = default_env_cfg if env_cfg is None else env_cfg
         # the train cfg goes through the args too: its seed is the env seed, and a bad --set train.* fails early
         env_cfg, train_cfg = update_cfg_from_args(env_cfg, train_cfg, args)
-        self.last_seed = set_seed(train_cfg.seed)
+        from grasp_gym.utils.distributed import rank_seed
+
+        # under torchrun each rank gets its own seed (config seed + rank), so worlds differ across GPUs
+        self.last_seed = set_seed(rank_seed(train_cfg.seed, getattr(args, "rank_seed_offset", 0)))
         env = task_class(cfg=env_cfg, sim_device=parse_device(args.sim_device), headless=args.headless)
         return env, env_cfg
 
