@@ -2,6 +2,8 @@
 
   python scripts/energy.py --paper               # the paper's table from its own inputs + the SOP convention
   python scripts/energy.py --paper --json out.json
+  python scripts/energy.py --task franka_grasp_snn [--load_run RUN] [--ann_task franka_grasp_ann --ann_load_run RUN]
+                                                  # rates measured on our trained SNN and ANN, both conventions
 
 Modes are a mutually exclusive group; a mode is a function run_<mode>(args) -> dict registered in MODES, so a
 measuring mode (e.g. --task NAME [--load_run ...] on trained checkpoints) is added beside --paper.
@@ -13,9 +15,7 @@ import json
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # run from a checkout
-
-from grasp_gym import energy as E  # noqa: E402
+from grasp_gym import energy as E
 
 
 class _Parser(argparse.ArgumentParser):
@@ -30,6 +30,16 @@ def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="energy.py", description="Theoretical inference energy of the SNN and ANN policies.")
     modes = p.add_mutually_exclusive_group()
     modes.add_argument("--paper", action="store_true", help="reproduce the paper's table from its own inputs")
+    modes.add_argument("--task", default=None, help="SNN task whose trained policy is measured (e.g. franka_grasp_snn)")
+    p.add_argument("--load_run", default=None, help="SNN run folder (default: the latest)")
+    p.add_argument("--checkpoint", type=int, default=-1, help="SNN checkpoint iteration (default: the last)")
+    p.add_argument("--ann_task", default=None, help="ANN task (default: --task with _snn -> _ann)")
+    p.add_argument("--ann_load_run", default=None, help="ANN run folder (default: the latest)")
+    p.add_argument("--num_envs", type=int, default=None, help="envs rolled out to measure rates (default 8192 on "
+                   "CUDA, 64 on the CPU)")
+    p.add_argument("--steps", type=int, default=100, help="decisions rolled out to measure rates")
+    p.add_argument("--batch", type=int, default=8192, help="B of the energy formulas (the paper's 8192)")
+    p.add_argument("--device", default=None, help="cpu | cuda:N (default: cuda:0 if available)")
     p.add_argument("--t_snn", type=int, default=8,
                    help="SNN timesteps per decision for the SOP convention (assumed; the paper gives none)")
     p.add_argument("--alpha_m", type=float, default=E.ALPHA_M_PJ, help="energy of a multiplication (pJ)")
@@ -75,7 +85,16 @@ def run_paper(args) -> dict:
     return {"paper": E.energy_table_dict(paper_rows), "sop": {"T_snn_assumed": t, **E.energy_table_dict(sop_rows)}}
 
 
-MODES = {"paper": run_paper}
+def run_task(args) -> dict:
+    """Measure r, r_mem (SNN) and r_in, r_out (ANN) on rollouts of trained policies; print and save both tables."""
+    from grasp_gym.energy_measure import measure_trained_pair
+
+    out, md = measure_trained_pair(args)
+    print(md)
+    return out
+
+
+MODES = {"paper": run_paper, "task": run_task}
 
 
 def main(argv=None) -> int:
@@ -88,9 +107,12 @@ def main(argv=None) -> int:
         return 2
     if args.t_snn < 1:
         parser.error(f"--t_snn must be >= 1, got {args.t_snn}")
+    for name in ("num_envs", "steps", "batch"):
+        if getattr(args, name) is not None and getattr(args, name) < 1:
+            parser.error(f"--{name} must be >= 1, got {getattr(args, name)}")
     try:
         out = MODES[mode](args)
-    except ValueError as exc:  # bad numeric options surface from grasp_gym.energy as ValueError
+    except (ValueError, FileNotFoundError) as exc:  # bad options, missing or wrong checkpoints
         parser.error(str(exc))
     if args.json:
         with open(args.json, "w") as f:

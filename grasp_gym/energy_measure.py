@@ -1,0 +1,93 @@
+"""Activity rates of trained SNN and ANN policies on rollouts, turned into the energy tables of grasp_gym.energy."""
+from __future__ import annotations
+
+import json
+import os
+
+import torch
+
+from grasp_gym import energy as E
+
+
+def _load_policy(task: str, load_run, checkpoint: int, num_envs: int, device: str, want_snn: bool):
+    """(env, actor, checkpoint path) of a task's trained run; clear errors for a missing or wrong checkpoint."""
+    import grasp_gym.envs  # noqa: F401  (registers the tasks)
+    from grasp_gym.modules.spiking import SpikingModel
+    from grasp_gym.utils.helpers import get_args, get_load_path, log_root
+    from grasp_gym.utils.task_registry import task_registry
+
+    env_cfg, train_cfg = task_registry.get_cfgs(task)
+    root = os.path.join(log_root(), train_cfg.runner.experiment_name)
+    path = get_load_path(root, -1 if load_run is None else load_run, checkpoint)
+    env_cfg.env.num_envs = num_envs
+    env = task_registry.get_task_class(task)(cfg=env_cfg, sim_device=device)
+    args = get_args(argv=["--task", task, "--sim_device", device, "--rl_device", device])
+    runner, _ = task_registry.make_alg_runner(env, task, args=args, train_cfg=train_cfg, log_root=None)
+    runner.load(path)
+    actor = runner.alg.get_policy()
+    if isinstance(actor, SpikingModel) != want_snn:
+        kind = "a spiking (SNN)" if want_snn else "an ANN (MLPModel)"
+        raise ValueError(f"{path} is not {kind} policy: its actor is {type(actor).__name__}")
+    runner.alg.eval_mode()
+    return env, actor, path
+
+
+def rollout_rates(env, actor, steps: int) -> dict:
+    """Rates of the actor's forward passes over `steps` deterministic decisions (paper's definitions)."""
+    from grasp_gym.modules.activity import ActivityProbe
+
+    with torch.inference_mode(), ActivityProbe(actor) as probe:
+        obs = env.reset()
+        for _ in range(steps):
+            obs, _, _, _ = env.step(actor(obs))
+    return probe.rates()
+
+
+def energy_rows(snn_rates: dict, ann_rates: dict, sizes: tuple, t_snn: int, batch: int, decisions: int,
+                alpha_m: float, alpha_a: float):
+    """Paper-convention rows and SOP-convention rows for measured rates."""
+    n0, n1, n2 = sizes
+    common = dict(B=batch, T=decisions, N0=n0, N1=n1, N2=n2, alpha_m=alpha_m, alpha_a=alpha_a)
+    paper = [E.snn_energy(E.EnergyInputs("SNN", snn_rates["r"], snn_rates["r_mem"], label="ours", **common)),
+             E.ann_energy(E.EnergyInputs("ANN", ann_rates["r_in"], ann_rates["r_out"], label="ours", **common))]
+    dims = dict(B=batch, T=decisions, alpha_m=alpha_m, alpha_a=alpha_a)
+    sop = [E.sop_snn_energy(t_snn, sizes, (snn_rates["r_step"],), encoding="direct",
+                            label=f"direct, measured rate/step={snn_rates['r_step']:.3f}", **dims),
+           E.sop_ann_energy(sizes, label="dense", **dims),
+           E.sop_ann_energy(sizes, (ann_rates["r_in"], ann_rates["r_out"]), sparsity_aware=True,
+                            label="sparsity-aware, measured rates", **dims)]
+    return paper, sop
+
+
+def measure_trained_pair(args) -> tuple[dict, str]:
+    """Roll out the SNN and ANN runs named by args, write energy.md/json into the SNN run; (dict, markdown)."""
+    device = args.device or ("cuda:0" if torch.cuda.is_available() else "cpu")
+    num_envs = args.num_envs or (8192 if device.startswith("cuda") else 64)
+    ann_task = args.ann_task or args.task.replace("_snn", "_ann")
+    if ann_task == args.task:
+        raise ValueError(f"cannot derive the ANN task from '{args.task}': pass --ann_task")
+    snn_env, snn, snn_path = _load_policy(args.task, args.load_run, args.checkpoint, num_envs, device, True)
+    snn_rates = rollout_rates(snn_env, snn, args.steps)
+    decisions = snn_env.max_episode_length
+    sizes = (snn.obs_dim, snn.mlp.hidden_dim, snn_env.num_actions)
+    del snn_env
+    ann_env, ann, ann_path = _load_policy(ann_task, args.ann_load_run, -1, num_envs, device, False)
+    ann_rates = rollout_rates(ann_env, ann, args.steps)
+    paper, sop = energy_rows(snn_rates, ann_rates, sizes, snn.mlp.timesteps, args.batch, decisions,
+                             args.alpha_m, args.alpha_a)
+    md = "\n".join([
+        f"Measured on {args.steps} decisions x {num_envs} envs ({device}); SNN `{snn_path}`, ANN `{ann_path}`.",
+        f"Rates: SNN r = {snn_rates['r']:.3f} (fired at least once per decision), r per SNN step = "
+        f"{snn_rates['r_step']:.3f}, r_mem = {snn_rates['r_mem']:.3f}; ANN r_in = {ann_rates['r_in']:.3f}, "
+        f"r_out = {ann_rates['r_out']:.3f}. B = {args.batch}, T = {decisions} decisions, T_snn = {snn.mlp.timesteps}.",
+        "", "### Paper convention", "", E.energy_table_markdown(paper), "",
+        "### Synaptic-operation (SOP) convention", "", E.energy_table_markdown(sop), ""])
+    out = {"snn_checkpoint": snn_path, "ann_checkpoint": ann_path, "device": device, "num_envs": num_envs,
+           "steps": args.steps, "snn_rates": snn_rates, "ann_rates": ann_rates,
+           "paper": E.energy_table_dict(paper), "sop": E.energy_table_dict(sop)}
+    run_dir = os.path.dirname(snn_path)
+    with open(os.path.join(run_dir, "energy.md"), "w") as f:
+        f.write(md)
+    with open(os.path.join(run_dir, "energy.json"), "w") as f:
+        json.dump(out, f, indent=2)
+    return out, md
