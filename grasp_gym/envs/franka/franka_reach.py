@@ -1,0 +1,63 @@
+"""FrankaReach: move the grip site to a random target point above the table (no grasp); the example task."""
+from __future__ import annotations
+
+import torch
+
+from grasp_gym.envs.franka.franka_grasp import FrankaGrasp
+
+
+class FrankaReach(FrankaGrasp):
+    """FrankaGrasp plus a target point per env, a "target_delta" observation and a "reach" reward term."""
+
+    def _init_buffers(self) -> None:
+        super()._init_buffers()
+        n, dev, region = self.num_envs, self.device, self.cfg.init_state.target_region
+        self.target_low = torch.tensor([region["x"][0], region["y"][0], self.table_top + region["z"][0]], device=dev)
+        self.target_high = torch.tensor([region["x"][1], region["y"][1], self.table_top + region["z"][1]], device=dev)
+        self.target_pos = torch.zeros(n, 3, device=dev)
+        self.reach_streak = torch.zeros(n, dtype=torch.long, device=dev)
+        self.reach_success = torch.zeros(n, dtype=torch.bool, device=dev)
+        self.time_to_reach = torch.full((n,), -1, dtype=torch.long, device=dev)
+
+    def _on_reset(self, mask: torch.Tensor) -> None:
+        super()._on_reset(mask)
+        # the outcome of the episodes ending now, for evaluation (in place of the grasp flags, always 0 here)
+        final = {"reach_success": self.reach_success, "time_to_reach": self.time_to_reach}
+        self.extras["final"] = {k: v.clone() for k, v in final.items()}
+        self.reach_streak.masked_fill_(mask, 0)
+        self.reach_success.masked_fill_(mask, False)
+        self.time_to_reach.masked_fill_(mask, -1)
+        u = torch.rand(self.num_envs, 3, device=self.device)
+        sample = self.target_low + u * (self.target_high - self.target_low)
+        self.target_pos = torch.where(mask.unsqueeze(1), sample, self.target_pos)
+
+    def target_distance(self) -> torch.Tensor:
+        """Distance from the grip site to the target point per env (m)."""
+        return torch.linalg.norm(self.target_pos - self.geo.grip_pos, dim=-1)
+
+    def check_termination(self) -> None:
+        # success as for the grasp: within reach_tolerance for success.hold_steps consecutive decisions
+        near = self.target_distance() < self.cfg.rewards.reach_tolerance
+        self.reach_streak = (self.reach_streak + 1) * near
+        newly = (self.reach_streak >= self.cfg.success.hold_steps) & ~self.reach_success
+        self.time_to_reach = torch.where(newly, self.episode_length_buf, self.time_to_reach)
+        self.reach_success |= newly
+        super().check_termination()
+
+    def _observation_terms(self) -> dict:
+        terms = super()._observation_terms()
+        terms["target_delta"] = self.target_pos - self.geo.grip_pos
+        return terms
+
+    def _reward_reach(self) -> torch.Tensor:
+        """1 - tanh(reach_kappa * d_target): 1 at the target, falling towards 0 with the distance (m)."""
+        return 1.0 - torch.tanh(self.cfg.rewards.reach_kappa * self.target_distance())
+
+    def _episode_metric_names(self) -> list:
+        return super()._episode_metric_names() + ["Success/reach"]
+
+    def _episode_metrics(self) -> dict:
+        return {**super()._episode_metrics(), "Success/reach": self.reach_success}
+
+    def _step_log(self) -> dict:
+        return {**super()._step_log(), "Geometry/d_target": self.target_distance().mean()}

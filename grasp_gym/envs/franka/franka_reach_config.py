@@ -1,0 +1,49 @@
+"""Configs of the example task franka_reach_snn: the grasp task's configs with a target point instead of the cube."""
+from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspCfg, FrankaGraspCfgPPO
+
+REACH_POLICY_TERMS = ["grip_pos", "target_delta", "grip_vel"]
+
+
+class FrankaReachCfg(FrankaGraspCfg):
+    """Reach a random point above the table with the grip site; the grasp reward terms are switched off."""
+
+    class env(FrankaGraspCfg.env):
+        num_observations = 9  # grip_pos (3) + target_delta (3) + grip_vel (3)
+        episode_length_s = 4.0  # 200 decisions at 50 Hz: a reach needs no 500
+
+    class init_state(FrankaGraspCfg.init_state):
+        # m; x, y in the world frame, z above the table top; sampled uniformly per env at every reset
+        target_region = {"x": [0.45, 0.70], "y": [-0.25, 0.25], "z": [0.10, 0.40]}
+
+    class observations(FrankaGraspCfg.observations):
+        policy = REACH_POLICY_TERMS
+        critic = REACH_POLICY_TERMS + ["arm_qpos"]
+
+    class normalization(FrankaGraspCfg.normalization):
+        minmax_bounds = {**FrankaGraspCfg.normalization.minmax_bounds, "target_delta": (-0.9, 0.9)}
+
+    class rewards(FrankaGraspCfg.rewards):
+        class scales(FrankaGraspCfg.rewards.scales):
+            prox_align = 0.0  # scale 0: the term is not computed at all
+            grip_geom = 0.0
+            task = 0.0
+            pose = 0.0
+            pose_penalty = 0.0
+            reach = 1.0  # found by name: FrankaReach._reward_reach
+
+        reach_kappa = 5.0  # 1/m: 0.90 at 2 cm from the target, still sloped at the start distance (~0.4 m)
+        reach_tolerance = 0.02  # m: within this of the target counts as reached
+
+    class curriculum(FrankaGraspCfg.curriculum):
+        enabled = False  # its stages weight the grasp terms, which are off here
+
+        class dead_zone(FrankaGraspCfg.curriculum.dead_zone):
+            enabled = False
+
+
+class FrankaReachCfgPPO(FrankaGraspCfgPPO):
+    """The grasp task's fully spiking actor-critic and PPO settings, logged under its own experiment."""
+
+    class runner(FrankaGraspCfgPPO.runner):
+        experiment_name = "franka_reach_snn"
+        max_iterations = 300
