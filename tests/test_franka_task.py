@@ -137,3 +137,53 @@ def test_cube_off_the_table_terminates_the_episode(grasp_env):
     _, _, dones, extras = env.step(torch.zeros(8, 7))
     assert dones[3] and not extras["time_outs"][3]
     assert int(dones.sum()) == 1
+
+
+def test_joint_mode_moves_the_commanded_joint():
+    from conftest import make_cpu_env
+
+    env = make_cpu_env(2, **{"control.mode": "joint", "env.num_actions": 9, "init_state.joint_noise": 0.0})
+    env.reset()
+    q0 = env.sim.qpos[:, env.arm_qadr].clone()
+    actions = torch.zeros(2, 9)
+    actions[:, 0] = 0.5  # joint1 by 0.5 * joint_scale rad; fingers at a = 0 -> half open
+    env._pre_physics_step(actions)
+    for _ in range(15):
+        env.sim.step()
+    dq = env.sim.qpos[:, env.arm_qadr] - q0
+    expected = 0.5 * env.cfg.control.joint_scale
+    assert torch.allclose(dq[:, 0], torch.full((2,), expected), atol=0.05 * expected)
+    assert torch.all(dq[:, 1:].abs() < 0.1 * expected)
+    assert torch.allclose(env.sim.qpos[:, env.finger_qadr], torch.full((2, 2), 0.02), atol=2e-3)
+
+
+def test_vanilla_drops_the_delta_and_minmax_maps_to_unit_interval():
+    from conftest import make_cpu_env
+
+    vanilla = make_cpu_env(2, task="franka_grasp_snn_vanilla")
+    assert vanilla.get_observations()["policy"].shape == (2, 15)  # 18 minus the 3-D delta
+    assert "delta" not in vanilla.obs_builder.policy_terms
+    scaled = make_cpu_env(4, **{"normalization.minmax": True})
+    for _ in range(5):
+        obs, _, _, _ = scaled.step(2.0 * torch.rand(4, 7) - 1.0)
+        for group in ("policy", "critic"):
+            assert obs[group].min() >= 0.0 and obs[group].max() <= 1.0
+    # finger_pos bounds are (0, 0.04) m: a 0.02 m finger reads 0.5
+    terms = scaled._observation_terms()
+    layout = {name: (a, b) for name, a, b in scaled.obs_builder.layout(terms)}
+    a, b = layout["finger_pos"]
+    assert torch.allclose(obs["policy"][:, a:b], terms["finger_pos"] / 0.04, atol=1e-5)
+
+
+def test_observation_noise_is_uniform_within_its_scale():
+    from conftest import make_cpu_env
+
+    env = make_cpu_env(2, **{"noise.add_noise": True, "noise.noise_scales.delta": 0.01})
+    terms = env._observation_terms()
+    layout = {name: (a, b) for name, a, b in env.obs_builder.layout(terms)}
+    a, b = layout["delta"]
+    samples = torch.stack([env.compute_observations()["policy"][:, a:b] for _ in range(200)])
+    noise = samples - terms["delta"]
+    assert noise.abs().max() <= 0.01 + 1e-6 and noise.abs().max() > 0.008  # U(-0.01, 0.01)
+    critic = env.compute_observations()["critic"]
+    assert torch.allclose(critic[:, a:b], terms["delta"])  # the critic sees noise-free values
