@@ -133,14 +133,14 @@ def test_update_class_from_dict_errors():
 def test_set_overrides_env_and_train():
     env_cfg, train_cfg = ChildCfg(), BaseTaskCfgPPO()
     apply_overrides(env_cfg, train_cfg, [
-        "rewards.scales.task=2", "sim.decimation=8", "control.mode=ik", "env.send_timeouts=false",
+        "rewards.scales.task=2", "sim.decimation=8", "sim.integrator=euler", "sim.use_cuda_graph=false",
         "curriculum.stages=[{'until_step': 10, 'weights': {'task': 1.0}}]", "sim.gravity=(0, 0, -1)",
         "train.algorithm.learning_rate=3e-4", "train.runner.torch_compile_mode='default'",
         "train.runner.run_name=2024", "train.seed=7", "train.runner.obs_groups.critic=['policy']",
     ])
     assert env_cfg.rewards.scales.task == 2.0 and isinstance(env_cfg.rewards.scales.task, float)
-    assert env_cfg.sim.decimation == 8 and env_cfg.control.mode == "ik"
-    assert env_cfg.env.send_timeouts is False
+    assert env_cfg.sim.decimation == 8 and env_cfg.sim.integrator == "euler"
+    assert env_cfg.sim.use_cuda_graph is False
     assert env_cfg.curriculum.stages == [{"until_step": 10, "weights": {"task": 1.0}}]
     assert env_cfg.sim.gravity == [0, 0, -1] and isinstance(env_cfg.sim.gravity, list)
     assert train_cfg.algorithm.learning_rate == 3e-4
@@ -156,7 +156,7 @@ def test_set_overrides_env_and_train():
     ("train.algorithm.lr=1e-3", r"'train\.algorithm' has no field 'lr'.*learning_rate"),
     ("sim.decimation=4.5", r"'sim\.decimation': expected int, got float"),
     ("sim.decimation=True", r"expected int, got bool"),
-    ("env.send_timeouts=1", r"expected bool, got int"),
+    ("sim.use_cuda_graph=1", r"expected bool, got int"),
     ("sim.dt=fast", r"cannot parse value 'fast' for 'sim\.dt'"),
     ("sim.gravity=3", r"expected list or tuple, got int"),
     ("train.runner.obs_groups=[1]", r"expected dict, got list"),

@@ -157,6 +157,13 @@ def test_joint_mode_moves_the_commanded_joint():
     assert torch.allclose(env.sim.qpos[:, env.finger_qadr], torch.full((2, 2), 0.02), atol=2e-3)
 
 
+def test_control_mode_and_action_count_must_agree():
+    from conftest import make_cpu_env
+
+    with pytest.raises(ValueError, match="takes 9 actions but env.num_actions is 7"):
+        make_cpu_env(1, **{"control.mode": "joint"})
+
+
 def test_vanilla_drops_the_delta_and_minmax_maps_to_unit_interval():
     from conftest import make_cpu_env
 

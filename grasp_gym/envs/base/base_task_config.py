@@ -8,11 +8,8 @@ class BaseTaskCfg(BaseConfig):
     class env:
         num_envs = 8192
         num_observations = 18  # size of the "policy" group; checked against the built observation
-        num_privileged_obs = None  # size of the "critic" group; None = same terms as the policy
         num_actions = 7
         episode_length_s = 10.0  # s; max_episode_length = ceil(episode_length_s / (sim.dt * sim.decimation))
-        env_spacing = 1.5  # m between worlds when rendering several (physics worlds never interact)
-        send_timeouts = True  # extras["time_outs"] for value bootstrapping on time-outs
         cpu_num_envs = 64  # num_envs used when no CUDA device is present and --num_envs is not given
         log_interval = 24  # env steps between episode-statistics entries in extras["episode"]
 
@@ -21,7 +18,7 @@ class BaseTaskCfg(BaseConfig):
         decimation = 4  # physics steps per policy decision
         integrator = "implicitfast"
         solver = "newton"
-        iterations = 4
+        iterations = 4  # Newton iterations; replaces the MJCF's option (speed: grasps hold at 4, see tests)
         ls_iterations = 8
         nconmax = 24  # contacts per world on average (mujoco_warp pools nconmax * nworld for all worlds)
         njmax = 192  # constraint rows per world, a hard per-world cap: an H100 run overflowed 96; a CPU soak
@@ -38,13 +35,7 @@ class BaseTaskCfg(BaseConfig):
         joint_noise = 0.0  # rad, uniform noise added to the default joint angles at reset
 
     class control:
-        mode = "joint"
-        action_scale = 1.0
         clip_actions = 1.0
-
-    class domain_rand:
-        randomize_friction = False
-        friction_range = [0.8, 1.2]
 
     class rewards:
         class scales:
@@ -77,7 +68,7 @@ class BaseTaskCfg(BaseConfig):
             pass
 
         clip_observations = 100.0
-        minmax = False  # map every observation to [0, 1] with the bounds below (needed by LCC encoding)
+        minmax = False  # map every observation to [0, 1] with the bounds below (the paper's min-max scaling)
         minmax_bounds = {}  # term -> (low, high), per entry or broadcast
 
     class noise:

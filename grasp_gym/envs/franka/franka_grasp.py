@@ -19,6 +19,12 @@ class FrankaGrasp(BaseTask):
 
     # ------------------------------------------------------------------ setup
     def _init_buffers(self) -> None:
+        need = {"ee": 7, "joint": 9}.get(self.cfg.control.mode)
+        if need is None:
+            raise ValueError(f"control.mode must be 'ee' or 'joint', got '{self.cfg.control.mode}'")
+        if self.num_actions != need:
+            raise ValueError(f"control.mode '{self.cfg.control.mode}' takes {need} actions but env.num_actions is "
+                             f"{self.num_actions} (--set env.num_actions={need})")
         mjm, sim, dev = self.mj_model, self.sim, self.device
         obj = mujoco.mjtObj
         jid = lambda n: sim.name_to_id(obj.mjOBJ_JOINT, n)  # noqa: E731
