@@ -1,0 +1,37 @@
+"""scripts/benchmark.py in CI size on the CPU: it runs every section and writes a valid JSON + Markdown (no timing asserted)."""
+import json
+import os
+import subprocess
+import sys
+
+from grasp_gym import GRASP_GYM_ROOT_DIR
+
+
+def test_cpu_benchmark_writes_json_and_markdown(tmp_path):
+    cmd = [sys.executable, os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "benchmark.py"), "--device", "cpu",
+           "--num_envs", "4", "--steps", "2", "--repeats", "1", "--train_iterations", "3", "--soak", "16",
+           "--out_dir", str(tmp_path)]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=dict(os.environ,
+                       GRASP_GYM_LOG_DIR=str(tmp_path / "logs")))
+    assert p.returncode == 0, p.stderr[-3000:]
+    (json_name,) = [f for f in os.listdir(tmp_path) if f.endswith(".json")]
+    assert json_name.startswith("cpu_")
+    with open(tmp_path / json_name) as f:
+        result = json.load(f)
+    (row,) = result["runs"]
+    assert result["card"] == "cpu" and row["num_envs"] == 4
+    for key in ("physics_steps_per_s", "env_steps_per_s", "snn_forward_ms_eager", "ann_forward_ms"):
+        assert row[key] > 0
+    assert row["train_snn"]["iterations_timed"] == 1 and row["train_ann"]["env_steps_per_s"] > 0
+    assert row["soak"] == {**row["soak"], "nonfinite_worlds_reset": 0, "nan_observations": 0}
+    assert os.path.isfile(tmp_path / json_name.replace(".json", ".md"))
+
+
+def test_bad_arguments_exit_with_a_message(tmp_path):
+    script = os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "benchmark.py")
+    for argv, message in ((["--num_envs", "0"], "--num_envs must be positive"),
+                          (["--sections", "physics,warp"], "unknown --sections")):
+        p = subprocess.run([sys.executable, script, "--device", "cpu", "--out_dir", str(tmp_path), *argv],
+                           capture_output=True, text=True, timeout=300)
+        assert p.returncode == 2 and message in p.stderr
+    assert os.listdir(tmp_path) == []
