@@ -6,6 +6,7 @@ import os
 
 import torch
 
+from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym import energy as E
 
 
@@ -59,6 +60,12 @@ def energy_rows(snn_rates: dict, ann_rates: dict, sizes: tuple, t_snn: int, batc
     return paper, sop
 
 
+def _shown(path: str) -> str:
+    """A checkpoint path as written in reports: relative to the repository when inside it."""
+    rel = os.path.relpath(path, GRASP_GYM_ROOT_DIR)
+    return path if rel.startswith("..") else rel
+
+
 def measure_trained_pair(args) -> tuple[dict, str]:
     """Roll out the SNN and ANN runs named by args, write energy.md/json into the SNN run; (dict, markdown)."""
     device = args.device or ("cuda:0" if torch.cuda.is_available() else "cpu")
@@ -76,7 +83,8 @@ def measure_trained_pair(args) -> tuple[dict, str]:
     paper, sop = energy_rows(snn_rates, ann_rates, sizes, snn.mlp.timesteps, args.batch, decisions,
                              args.alpha_m, args.alpha_a)
     md = "\n".join([
-        f"Measured on {args.steps} decisions x {num_envs} envs ({device}); SNN `{snn_path}`, ANN `{ann_path}`.",
+        f"Measured on {args.steps} decisions x {num_envs} envs ({device}); SNN `{_shown(snn_path)}`, "
+        f"ANN `{_shown(ann_path)}`.",
         f"Rates: SNN r = {snn_rates['r']:.3f} (fired at least once per decision), r per SNN step = "
         f"{snn_rates['r_step']:.3f}, r_mem = {snn_rates['r_mem']:.3f}; ANN r_in = {ann_rates['r_in']:.3f}, "
         f"r_out = {ann_rates['r_out']:.3f}. B = {args.batch}, T = {decisions} decisions, T_snn = {snn.mlp.timesteps}.",

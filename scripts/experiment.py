@@ -14,6 +14,7 @@ import sys
 import time
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
+from grasp_gym.utils.helpers import log_root
 from grasp_gym.utils.report import write_report
 from grasp_gym.utils.run_logs import scalar_rows, write_csv
 
@@ -98,9 +99,9 @@ def train_all(args, stamp):
 
 def collect(args, task, seed, run_name, concurrent):
     """Copy one run's CSV, configs, final checkpoint and evaluation into results/runs/<task>_seed<seed>/."""
-    matches = sorted(glob.glob(os.path.join(GRASP_GYM_ROOT_DIR, "logs", _experiment_name(task), f"*_{run_name}")))
+    matches = sorted(glob.glob(os.path.join(log_root(), _experiment_name(task), f"*_{run_name}")))
     if not matches:
-        raise FileNotFoundError(f"no run folder for {task} {run_name} under logs/")
+        raise FileNotFoundError(f"no run folder for {task} {run_name} under {log_root()}")
     run_dir = matches[-1]
     models = sorted(glob.glob(os.path.join(run_dir, "model_*.pt")), key=lambda p: int(p.rsplit("_", 1)[1][:-3]))
     if not models:
@@ -129,6 +130,19 @@ def collect(args, task, seed, run_name, concurrent):
             "max_iterations": args.max_iterations, "overrides": args.overrides}
     with open(os.path.join(out, "meta.json"), "w") as f:
         json.dump(meta, f, indent=1)
+    return run_dir
+
+
+def measure_energy(args, run_dirs: dict) -> None:
+    """scripts/energy.py on the SNN+CRL and ANN+CRL runs of the lowest seed that has both -> results/energy.md|json."""
+    seeds = sorted(s for (t, s) in run_dirs if t == "franka_grasp_snn" and ("franka_grasp_ann", s) in run_dirs)
+    if not seeds:
+        return
+    snn, ann = run_dirs[("franka_grasp_snn", seeds[0])], run_dirs[("franka_grasp_ann", seeds[0])]
+    cmd = [sys.executable, os.path.join(SCRIPTS, "energy.py"), "--task=franka_grasp_snn", f"--load_run={snn}",
+           f"--ann_load_run={ann}", f"--json={os.path.join(args.results_dir, 'energy.json')}"]
+    subprocess.run(cmd, check=True)
+    shutil.copy(os.path.join(snn, "energy.md"), os.path.join(args.results_dir, "energy.md"))
 
 
 def main(argv=None) -> int:
@@ -137,11 +151,16 @@ def main(argv=None) -> int:
     if args.mode == "run":
         stamp = time.strftime("%m%d%H%M")
         done, concurrent = train_all(args, stamp)
+        run_dirs = {}
         for task, seed, run_name, code, _ in done:
             try:
-                collect(args, task, seed, run_name, concurrent)
+                run_dirs[(task, seed)] = collect(args, task, seed, run_name, concurrent)
             except (FileNotFoundError, subprocess.CalledProcessError) as err:
                 print(f"[experiment] {task} seed {seed}: {err}", file=sys.stderr)
+        try:
+            measure_energy(args, run_dirs)
+        except subprocess.CalledProcessError as err:
+            print(f"[experiment] energy: {err}", file=sys.stderr)
     try:
         print(f"[experiment] wrote {write_report(args.results_dir)}")
     except FileNotFoundError as err:
