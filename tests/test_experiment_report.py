@@ -50,5 +50,7 @@ def test_report_draws_figures_and_table(tmp_path):
     text = open(readme).read()
     assert "| SNN + CRL | ≈ 80 % | 91.2 % (89.2–93.2)" in text
     assert "| ANN + CRL | ≈ 50 % | 40.0 %" in text and "TEST CARD" in text
+    assert "| 0.1 min | TEST CARD |" in text  # three iterations of 1.5 s
+    assert "Not run yet: SNN vanilla, ANN vanilla." in text
     for png in ("success_vs_steps.png", "return_vs_steps.png", "reward_components.png"):
         assert os.path.getsize(tmp_path / png) > 1000

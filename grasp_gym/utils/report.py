@@ -110,8 +110,9 @@ def readme_text(runs: dict, energy_md: str | None = None) -> str:
     lines = ["# Results: the paper's 2×2 experiment on our stack", "",
              "Every number here is read from `results/runs/*/` (written by `scripts/experiment.py`); regenerate this "
              "page with `python scripts/experiment.py report`.", "",
-             "| config | paper | ours: grasp success (95 % CI) | lift success | episodes | seeds | env steps | card |",
-             "|---|---|---|---|---|---|---|---|"]
+             "| config | paper | ours: grasp success (95 % CI) | lift success | episodes | seeds | env steps | "
+             "training wall-clock | card |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for task in [t for t in PAPER_SUCCESS if t in runs] + sorted(set(runs) - set(PAPER_SUCCESS)):
         task_runs = runs[task]
         evals = [r["eval"] for r in task_runs if r["eval"]]
@@ -124,8 +125,12 @@ def readme_text(runs: dict, energy_md: str | None = None) -> str:
             rates = lifts = episodes = "not evaluated"
         steps = ", ".join(f"{r['rows'][-1]['env_steps'] / 1e6:.0f} M" for r in task_runs)
         cards = ", ".join(sorted({r["meta"].get("card", "?") for r in task_runs}))
+        walls = ", ".join(f"{r['rows'][-1]['wall_s'] / 60:.1f} min" for r in task_runs)
         lines.append(f"| {LABELS.get(task, task)} | {PAPER_SUCCESS.get(task, '—')} | {rates} | {lifts} | {episodes} | "
-                     f"{len(task_runs)} | {steps} | {cards} |")
+                     f"{len(task_runs)} | {steps} | {walls} | {cards} |")
+    missing = [LABELS[t] for t in PAPER_SUCCESS if t not in runs]
+    if missing:
+        lines += ["", f"Not run yet: {', '.join(missing)}."]
     lines += ["", "Grasp success: the fraction of evaluation episodes (deterministic policy, randomized cube poses) "
               "in which both pads held the cube, squeezing, for 10 consecutive decisions; lift: the same while the "
               "cube was ≥ 4 cm above its rest height (docs/rewards.md).", "",
