@@ -21,8 +21,10 @@ def train(args) -> str:
     runner, train_cfg = task_registry.make_alg_runner(env=env, name=args.task, args=args,
                                                       log_root="default" if dist.is_main else None)
     log_dir = runner.logger.log_dir
-    print(f"[train] {args.task}: {env.num_envs} envs on {env.device}, {train_cfg.runner.max_iterations} iterations, "
-          f"logging to {log_dir}")
+    cpu_default = " (the CPU default; use --max_iterations to change)" if (
+        args.max_iterations is None and str(env.device).startswith("cpu")) else ""
+    print(f"[train] {args.task}: {env.num_envs} envs on {env.device}, {train_cfg.runner.max_iterations} iterations"
+          f"{cpu_default}, logging to {log_dir}")
     try:
         runner.learn(num_learning_iterations=train_cfg.runner.max_iterations, init_at_random_ep_len=True)
     except KeyboardInterrupt:

@@ -320,8 +320,7 @@ def update_cfg_from_args(env_cfg, train_cfg, args):
         if max_iterations is not None:
             runner.max_iterations = max_iterations
         elif str(getattr(args, "sim_device", "")).startswith("cpu") and getattr(runner, "cpu_max_iterations", None):
-            runner.max_iterations = min(runner.max_iterations, runner.cpu_max_iterations)
-            print(f"CPU run: {runner.max_iterations} iterations (use --max_iterations to change)")
+            runner.max_iterations = min(runner.max_iterations, runner.cpu_max_iterations)  # train.py says so
         for name in ("experiment_name", "run_name", "checkpoint"):
             if getattr(args, name, None) is not None:
                 setattr(runner, name, getattr(args, name))
