@@ -90,8 +90,8 @@ def measure_trained_pair(args) -> tuple[dict, str]:
         f"r_out = {ann_rates['r_out']:.3f}. B = {args.batch}, T = {decisions} decisions, T_snn = {snn.mlp.timesteps}.",
         "", "### Paper convention", "", E.energy_table_markdown(paper), "",
         "### Synaptic-operation (SOP) convention", "", E.energy_table_markdown(sop), ""])
-    out = {"snn_checkpoint": snn_path, "ann_checkpoint": ann_path, "device": device, "num_envs": num_envs,
-           "steps": args.steps, "snn_rates": snn_rates, "ann_rates": ann_rates,
+    out = {"snn_checkpoint": _shown(snn_path), "ann_checkpoint": _shown(ann_path), "device": device,
+           "num_envs": num_envs, "steps": args.steps, "snn_rates": snn_rates, "ann_rates": ann_rates,
            "paper": E.energy_table_dict(paper), "sop": E.energy_table_dict(sop)}
     run_dir = os.path.dirname(snn_path)
     with open(os.path.join(run_dir, "energy.md"), "w") as f:
