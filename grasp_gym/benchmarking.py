@@ -62,6 +62,36 @@ def measure_env_step(env, steps: int, repeats: int) -> dict:
     return {"env_steps_per_s": n * steps / t, "env_step_ms": 1e3 * t / steps}
 
 
+def measure_step_parts(env, steps: int) -> dict:
+    """ms of each piece of env.step, each run alone `steps` times between syncs (where the step's time goes)."""
+    n, a, dev = env.num_envs, env.num_actions, env.device
+    actions = 2.0 * torch.rand(n, a, device=dev) - 1.0
+    no_reset = torch.zeros(n, dtype=torch.bool, device=dev)
+    parts = {
+        "control": lambda: env._pre_physics_step(actions),
+        "physics": env.sim.step,
+        "derived": env._compute_derived,
+        "curriculum": env._update_curriculum,
+        "termination": env.check_termination,
+        "reward": env.compute_reward,
+        "reset_empty_mask": lambda: env.reset_envs(no_reset),
+        "observations": env.compute_observations,
+        "step": lambda: env.step(actions),
+    }
+    out = {}
+    with torch.inference_mode():
+        for name, part in parts.items():
+            for _ in range(3):
+                part()
+            _sync(dev)
+            start = time.perf_counter()
+            for _ in range(steps):
+                part()
+            _sync(dev)
+            out[name] = 1e3 * (time.perf_counter() - start) / steps
+    return out
+
+
 def _read_scalars(log_dir: str, tag: str) -> list:
     """Values of one TensorBoard scalar tag written by rsl-rl's logger."""
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
@@ -162,6 +192,9 @@ def markdown_report(results: dict) -> str:
                 lines.append(f"- {r['num_envs']} envs, {kind[6:].upper()} PPO iteration: collection "
                              f"{t['collection_s']:.3f} s + update {t['update_s']:.3f} s "
                              f"({t['collection_share']:.0%} collection){mem}")
+        if "step_parts_ms" in r:
+            parts = ", ".join(f"{k} {v:.3f}" for k, v in r["step_parts_ms"].items())
+            lines.append(f"- {r['num_envs']} envs, ms of each part of env.step run alone: {parts}")
         if "soak" in r:
             s = r["soak"]
             lines.append(f"- soak at {r['num_envs']} envs: {s['env_steps']:,} env steps in {s['seconds']:.1f} s — "

@@ -22,6 +22,7 @@ from grasp_gym.benchmarking import (
     measure_env_step,
     measure_raw_physics,
     measure_soak,
+    measure_step_parts,
     measure_training,
 )
 from grasp_gym.modules.spiking import benchmark_forward
@@ -38,7 +39,7 @@ def parse_args(argv=None):
     p.add_argument("--repeats", type=int, default=3, help="repeats per measurement (median reported)")
     p.add_argument("--train_iterations", type=int, default=None, help="PPO iterations timed per model")
     p.add_argument("--soak", type=int, default=None, help="env steps of the soak test (0 = skip)")
-    p.add_argument("--sections", default="physics,env,inference,train,soak")
+    p.add_argument("--sections", default="physics,env,parts,inference,train,soak")
     p.add_argument("--out_dir", default=os.path.join(GRASP_GYM_ROOT_DIR, "benchmarks"))
     args = p.parse_args(argv)
     cuda = args.device.startswith("cuda")
@@ -50,7 +51,7 @@ def parse_args(argv=None):
     args.steps = args.steps or (200 if cuda else 10)
     args.train_iterations = args.train_iterations or (10 if cuda else 2)
     args.soak = (10_000_000 if cuda else 2_000) if args.soak is None else args.soak
-    unknown = set(args.sections.split(",")) - {"physics", "env", "inference", "train", "soak"}
+    unknown = set(args.sections.split(",")) - {"physics", "env", "parts", "inference", "train", "soak"}
     if unknown:
         p.error(f"unknown --sections {sorted(unknown)}")
     return args
@@ -87,6 +88,8 @@ def main(argv=None) -> int:
             row.update(measure_env_step(env, args.steps, args.repeats))
             if "physics_steps_per_s" in row:
                 row["env_vs_ceiling"] = row["env_steps_per_s"] / (row["physics_steps_per_s"] / decimation)
+        if "parts" in sections:
+            row["step_parts_ms"] = measure_step_parts(env, args.steps // 4 or 1)
         if "inference" in sections:
             snn = dict(input_dim=env.num_obs, output_dim=env.num_actions, hidden_dim=256, timesteps=8)
             row["snn_forward_ms_eager"] = benchmark_forward({**snn, "compile": False}, n, args.device)

@@ -97,13 +97,18 @@ def train_all(args, stamp):
     return done, min(args.parallel, len(args.tasks) * len(args.seeds))
 
 
-def collect(args, task, seed, run_name, concurrent):
-    """Copy one run's CSV, configs, final checkpoint and evaluation into results/runs/<task>_seed<seed>/."""
+def _checkpoints(run_dir):
+    """model_<iteration>.pt files of a run, oldest first."""
+    return sorted(glob.glob(os.path.join(run_dir, "model_*.pt")), key=lambda p: int(p.rsplit("_", 1)[1][:-3]))
+
+
+def collect(args, task, seed, run_name):
+    """Copy one run's CSV, configs and final checkpoint into results/runs/<task>_seed<seed>/; returns (run_dir, out)."""
     matches = sorted(glob.glob(os.path.join(log_root(), _experiment_name(task), f"*_{run_name}")))
     if not matches:
         raise FileNotFoundError(f"no run folder for {task} {run_name} under {log_root()}")
     run_dir = matches[-1]
-    models = sorted(glob.glob(os.path.join(run_dir, "model_*.pt")), key=lambda p: int(p.rsplit("_", 1)[1][:-3]))
+    models = _checkpoints(run_dir)
     if not models:
         raise FileNotFoundError(f"{run_dir} has no checkpoint")
     out = os.path.join(args.results_dir, "runs", f"{task}_seed{seed}")
@@ -118,19 +123,37 @@ def collect(args, task, seed, run_name, concurrent):
     for name in ("env_cfg.yaml", "train_cfg.yaml"):
         shutil.copy(os.path.join(run_dir, name), out)
     shutil.copy(models[-1], os.path.join(out, "model_final.pt"))
-    play = [sys.executable, os.path.join(SCRIPTS, "play.py"), f"--task={task}", f"--load_run={run_dir}",
-            f"--episodes={args.eval_episodes}", f"--num_envs={min(args.eval_episodes, 1000)}", "--headless"]
-    subprocess.run(play, check=True)
-    shutil.copy(os.path.join(run_dir, "eval.json"), os.path.join(out, "eval.json"))
+    return run_dir, out
+
+
+def evaluate_all(args, collected: dict, concurrent: int) -> dict:
+    """play.py's evaluator on every collected run, args.parallel at once; eval.json + meta.json beside the copies.
+
+    Returns the run folders whose evaluation succeeded, keyed by (task, seed)."""
     import torch
 
     card = torch.cuda.get_device_name(0) if torch.cuda.is_available() else "cpu"
-    meta = {"task": task, "seed": seed, "run_dir": os.path.relpath(run_dir, GRASP_GYM_ROOT_DIR), "card": card,
-            "checkpoint": os.path.basename(models[-1]), "concurrent_runs": concurrent,
-            "max_iterations": args.max_iterations, "overrides": args.overrides}
-    with open(os.path.join(out, "meta.json"), "w") as f:
-        json.dump(meta, f, indent=1)
-    return run_dir
+    pending, evaluated = list(collected.items()), {}
+    while pending:
+        batch, pending = pending[: args.parallel], pending[args.parallel:]
+        procs = []
+        for (task, seed), (run_dir, out) in batch:
+            play = [sys.executable, os.path.join(SCRIPTS, "play.py"), f"--task={task}", f"--load_run={run_dir}",
+                    f"--episodes={args.eval_episodes}", f"--num_envs={min(args.eval_episodes, 1000)}", "--headless"]
+            procs.append((task, seed, run_dir, out, subprocess.Popen(play)))
+        for task, seed, run_dir, out, proc in procs:
+            if proc.wait() != 0:
+                print(f"[experiment] {task} seed {seed}: evaluation exited {proc.returncode}", file=sys.stderr)
+                continue
+            shutil.copy(os.path.join(run_dir, "eval.json"), os.path.join(out, "eval.json"))
+            checkpoint = _checkpoints(run_dir)[-1]
+            meta = {"task": task, "seed": seed, "run_dir": os.path.relpath(run_dir, GRASP_GYM_ROOT_DIR), "card": card,
+                    "checkpoint": os.path.basename(checkpoint), "concurrent_runs": concurrent,
+                    "max_iterations": args.max_iterations, "overrides": args.overrides}
+            with open(os.path.join(out, "meta.json"), "w") as f:
+                json.dump(meta, f, indent=1)
+            evaluated[(task, seed)] = run_dir
+    return evaluated
 
 
 def measure_energy(args, run_dirs: dict) -> None:
@@ -151,12 +174,13 @@ def main(argv=None) -> int:
     if args.mode == "run":
         stamp = time.strftime("%m%d%H%M")
         done, concurrent = train_all(args, stamp)
-        run_dirs = {}
+        collected = {}
         for task, seed, run_name, code, _ in done:
             try:
-                run_dirs[(task, seed)] = collect(args, task, seed, run_name, concurrent)
-            except (FileNotFoundError, subprocess.CalledProcessError) as err:
+                collected[(task, seed)] = collect(args, task, seed, run_name)
+            except FileNotFoundError as err:
                 print(f"[experiment] {task} seed {seed}: {err}", file=sys.stderr)
+        run_dirs = evaluate_all(args, collected, concurrent)
         try:
             measure_energy(args, run_dirs)
         except subprocess.CalledProcessError as err:
