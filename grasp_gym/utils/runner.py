@@ -1,7 +1,10 @@
-"""GraspGymRunner: rsl-rl-lib 5's OnPolicyRunner that also checkpoints the env's own state (curriculum counters)."""
+"""GraspGymRunner: rsl-rl-lib 5's OnPolicyRunner that also checkpoints the env's own state (curriculum counters)
+and keeps its per-step episode bookkeeping on the device (DeviceEpisodeLogger)."""
 from __future__ import annotations
 
 from rsl_rl.runners import OnPolicyRunner
+
+from grasp_gym.utils.device_logger import DeviceEpisodeLogger
 
 # What OnPolicyRunner.load already restores on resume (rsl-rl-lib 5.5): actor and critic state dicts (their
 # EmpiricalNormalization obs normalizers and the action std are submodules/parameters, so they come along), the
@@ -12,6 +15,12 @@ from rsl_rl.runners import OnPolicyRunner
 
 class GraspGymRunner(OnPolicyRunner):
     """OnPolicyRunner whose checkpoints carry env.state_dict() under infos["env_state"]."""
+
+    def __init__(self, env, train_cfg: dict, log_dir: str | None = None, device: str = "cpu") -> None:
+        """rsl-rl's runner; its logger swapped for the sync-free DeviceEpisodeLogger (not with RND's buffers)."""
+        super().__init__(env, train_cfg, log_dir=log_dir, device=device)
+        if not train_cfg["algorithm"].get("rnd_cfg"):
+            self.logger = DeviceEpisodeLogger.from_logger(self.logger)
 
     def save(self, path: str, infos: dict | None = None) -> None:
         """Save models, optimizer, iteration and (if the env has state_dict()) the env state to path."""

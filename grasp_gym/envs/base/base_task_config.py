@@ -129,7 +129,9 @@ class BaseTaskCfgPPO(BaseConfig):
         save_interval = 50
         obs_groups = {"actor": ["policy"], "critic": ["critic"]}
         logger = "tensorboard"
-        check_for_nan = True
+        # rsl-rl's per-step NaN check is a host sync; the env resets non-finite worlds before it builds the
+        # observations (tested; 0 NaN observations in benchmark.py's soak), so it is off by default
+        check_for_nan = False
         torch_compile_mode = None
         experiment_name = "default"
         run_name = ""

@@ -17,7 +17,11 @@ class ObservationBuilder:
         self.scales = public_fields(cfg.normalization.obs_scales)
         self.clip = cfg.normalization.clip_observations
         self.minmax = cfg.normalization.minmax
-        self.bounds = dict(cfg.normalization.minmax_bounds)
+        # bounds as device tensors once: a per-step torch.as_tensor(list) would be a host-to-device copy + sync
+        self.bounds = {
+            name: tuple(torch.as_tensor(b, dtype=torch.float32, device=device) for b in pair)
+            for name, pair in dict(cfg.normalization.minmax_bounds).items()
+        }
         self.add_noise = cfg.noise.add_noise
         self.noise_level = cfg.noise.noise_level
         self.noise_scales = public_fields(cfg.noise.noise_scales)
@@ -32,7 +36,7 @@ class ObservationBuilder:
         if noisy and self.add_noise and self.noise_scales.get(name, 0.0) != 0.0:
             x = x + (2.0 * torch.rand_like(x) - 1.0) * self.noise_scales[name] * self.noise_level
         if self.minmax:
-            low, high = (torch.as_tensor(b, dtype=x.dtype, device=x.device) for b in self.bounds[name])
+            low, high = self.bounds[name]
             x = ((x - low) / (high - low)).clamp(0.0, 1.0)
         else:
             x = x * self.scales.get(name, 1.0)
