@@ -62,7 +62,9 @@ def test_nonfinite_world_is_reset_alone_and_counted(grasp_env):
     assert dones[3] and int(dones.sum()) == 1
     assert torch.isfinite(obs["policy"]).all() and torch.isfinite(rew).all()
     assert torch.isfinite(env.sim.qvel).all()
-    assert float(env.episode_stats.window_nonfinite) >= 1.0
+    # counted in the log window, or already in this step's log if the step closed a window
+    logged = float(extras["episode"].get("Sim/nonfinite_resets", 0.0))
+    assert float(env.episode_stats.window_nonfinite) + logged >= 1.0
 
 
 def test_contact_overflow_raises_naming_nconmax():

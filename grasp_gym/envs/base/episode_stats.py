@@ -10,10 +10,11 @@ class EpisodeStats:
     def __init__(self, names: list, num_envs: int, device: torch.device, log_interval: int) -> None:
         self.names = list(names)
         self.log_interval = max(int(log_interval), 1)
-        z = lambda: torch.zeros(num_envs, device=device)  # noqa: E731
-        self.running = {k: z() for k in self.names}
-        self.window = {k: torch.zeros((), device=device) for k in self.names}
-        self.last = {k: torch.zeros((), device=device) for k in self.names}
+        # one row per name: the end-of-episode bookkeeping is a few whole-matrix ops, not a few per name
+        self._running = torch.zeros(len(self.names), num_envs, device=device)
+        self.running = {k: self._running[i] for i, k in enumerate(self.names)}  # row views
+        self._window = torch.zeros(len(self.names), device=device)
+        self._last = torch.zeros(len(self.names), device=device)
         self.window_episodes = torch.zeros((), device=device)
         self.window_nonfinite = torch.zeros((), device=device)
 
@@ -29,9 +30,8 @@ class EpisodeStats:
     def finish(self, done: torch.Tensor, nonfinite: torch.Tensor) -> None:
         """Move the episodes ending now (done mask) into the window and clear their running values."""
         d = done.float()
-        for name, run in self.running.items():
-            self.window[name] += (run * d).sum()
-            run.mul_(1.0 - d)
+        self._window += self._running @ d
+        self._running.mul_(1.0 - d)
         self.window_episodes += d.sum()
         self.window_nonfinite += nonfinite.float().sum()
 
@@ -41,12 +41,12 @@ class EpisodeStats:
             return {}
         count = self.window_episodes.clamp(min=1.0)
         has = self.window_episodes > 0
+        means = torch.where(has, self._window / count, self._last)
+        self._last = means
+        self._window.zero_()
         out = {}
-        for name in self.names:
-            mean = torch.where(has, self.window[name] / count, self.last[name])
-            self.last[name] = mean
-            out[name if name.startswith(("rew_", "Success/", "Episode/")) else f"rew_{name}"] = mean
-            self.window[name].zero_()
+        for i, name in enumerate(self.names):
+            out[name if name.startswith(("rew_", "Success/", "Episode/")) else f"rew_{name}"] = means[i]
         out["Sim/nonfinite_resets"] = self.window_nonfinite.clone()
         out["Episode/finished"] = self.window_episodes.clone()
         self.window_episodes.zero_()

@@ -17,11 +17,10 @@ class ObservationBuilder:
         self.scales = public_fields(cfg.normalization.obs_scales)
         self.clip = cfg.normalization.clip_observations
         self.minmax = cfg.normalization.minmax
-        # bounds as device tensors once: a per-step torch.as_tensor(list) would be a host-to-device copy + sync
-        self.bounds = {
-            name: tuple(torch.as_tensor(b, dtype=torch.float32, device=device) for b in pair)
-            for name, pair in dict(cfg.normalization.minmax_bounds).items()
-        }
+        self.bounds = dict(cfg.normalization.minmax_bounds)
+        # (terms, noisy) -> per-entry device vectors, made once: whole-group ops instead of a few per term, and no
+        # per-step host-to-device copy of the bounds
+        self._vectors = {}
         self.add_noise = cfg.noise.add_noise
         self.noise_level = cfg.noise.noise_level
         self.noise_scales = public_fields(cfg.noise.noise_scales)
@@ -30,16 +29,39 @@ class ObservationBuilder:
             if missing:
                 raise ValueError(f"normalization.minmax needs normalization.minmax_bounds for {sorted(set(missing))}")
 
-    def _process(self, name: str, raw: torch.Tensor, noisy: bool) -> torch.Tensor:
-        """Noise (raw units) -> min-max to [0, 1] or scale -> clip, for one term."""
-        x = raw
-        if noisy and self.add_noise and self.noise_scales.get(name, 0.0) != 0.0:
-            x = x + (2.0 * torch.rand_like(x) - 1.0) * self.noise_scales[name] * self.noise_level
+    def _entry_vectors(self, names: list, terms: dict, noisy: bool) -> dict:
+        """Per-entry scale / min-max / noise vectors of one group, built once (the term widths fix them)."""
+        key = (tuple(names), noisy)
+        if key not in self._vectors:
+            widths = [terms[t].shape[-1] for t in names]
+
+            def per_entry(value_of) -> torch.Tensor:
+                return torch.cat([
+                    torch.as_tensor(value_of(t), dtype=torch.float32, device=self.device).expand(w)
+                    for t, w in zip(names, widths)
+                ])
+
+            noise_on = noisy and self.add_noise
+            vec = {"noise": per_entry(lambda t: self.noise_scales.get(t, 0.0) * self.noise_level if noise_on else 0.0)}
+            vec["any_noise"] = bool(vec["noise"].abs().sum() > 0)
+            if self.minmax:
+                vec["low"] = per_entry(lambda t: self.bounds[t][0])
+                vec["span"] = per_entry(lambda t: self.bounds[t][1]) - vec["low"]
+            else:
+                vec["scale"] = per_entry(lambda t: self.scales.get(t, 1.0))
+            self._vectors[key] = vec
+        return self._vectors[key]
+
+    def _group(self, names: list, terms: dict, noisy: bool) -> torch.Tensor:
+        """Concatenated terms -> noise (raw units) -> min-max to [0, 1] or scale -> clip, as a few whole-group ops."""
+        vec = self._entry_vectors(names, terms, noisy)
+        x = torch.cat([terms[t] if terms[t].is_floating_point() else terms[t].float() for t in names], dim=-1)
+        if vec["any_noise"]:
+            x = x + (2.0 * torch.rand_like(x) - 1.0) * vec["noise"]
         if self.minmax:
-            low, high = self.bounds[name]
-            x = ((x - low) / (high - low)).clamp(0.0, 1.0)
+            x = ((x - vec["low"]) / vec["span"]).clamp(0.0, 1.0)
         else:
-            x = x * self.scales.get(name, 1.0)
+            x = x * vec["scale"]
         return x.clamp(-self.clip, self.clip)
 
     def build(self, terms: dict, num_envs: int) -> TensorDict:
@@ -47,8 +69,8 @@ class ObservationBuilder:
         unknown = [t for t in self.policy_terms + self.critic_terms if t not in terms]
         if unknown:
             raise KeyError(f"observation terms {unknown} are not provided; available: {sorted(terms)}")
-        policy = torch.cat([self._process(t, terms[t], True) for t in self.policy_terms], dim=-1)
-        critic = torch.cat([self._process(t, terms[t], False) for t in self.critic_terms], dim=-1)
+        policy = self._group(self.policy_terms, terms, True)
+        critic = self._group(self.critic_terms, terms, False)
         return TensorDict({"policy": policy, "critic": critic}, batch_size=[num_envs], device=self.device)
 
     def layout(self, terms: dict, group: str = "policy") -> list:
