@@ -108,8 +108,9 @@ def _fmt_time(row) -> str:
 def readme_text(runs: dict, energy_md: str | None = None) -> str:
     """results/README.md: paper vs ours, time to thresholds, provenance of every number."""
     lines = ["# Results: the paper's 2×2 experiment on our stack", "",
-             "Every number here is read from `results/runs/*/` (written by `scripts/experiment.py`); regenerate this "
-             "page with `python scripts/experiment.py report`.", "",
+             "Every number here is read from `runs/*/` beside this page (written by `scripts/experiment.py`; each run's "
+             "`train_cfg.yaml`, `env_cfg.yaml` and `meta.json` hold its settings); regenerate this page with "
+             "`python scripts/experiment.py report --results_dir <this folder>`.", "",
              "| config | paper | ours: grasp success (95 % CI) | lift success | episodes | seeds | env steps | "
              "training wall-clock | card |",
              "|---|---|---|---|---|---|---|---|---|"]

@@ -1,5 +1,5 @@
 env:
-  num_envs: 512
+  num_envs: 8192
   num_observations: 18
   num_actions: 7
   episode_length_s: 10.0

@@ -8,7 +8,7 @@ actor:
   obs_normalization: true
   distribution_cfg:
     class_name: GaussianDistribution
-    init_std: 1.0
+    init_std: 0.5
     std_type: scalar
   snn_timesteps: 8
 critic:
@@ -34,7 +34,7 @@ algorithm:
   max_grad_norm: 1.0
 runner:
   num_steps_per_env: 24
-  max_iterations: 400
+  max_iterations: 300
   cpu_max_iterations: 30
   save_interval: 50
   obs_groups:
@@ -43,10 +43,10 @@ runner:
     critic:
     - critic
   logger: tensorboard
-  check_for_nan: true
+  check_for_nan: false
   torch_compile_mode: null
   experiment_name: franka_grasp_snn
-  run_name: exp12130813_seed1
+  run_name: exp12131300_seed1
   resume: false
   load_run: -1
   checkpoint: -1
