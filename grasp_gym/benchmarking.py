@@ -63,7 +63,9 @@ def measure_env_step(env, steps: int, repeats: int) -> dict:
 
 
 def measure_step_parts(env, steps: int) -> dict:
-    """ms of each piece of env.step, each run alone `steps` times between syncs (where the step's time goes)."""
+    """ms of each piece of env.step, each run alone `steps` times between syncs (where the step's time goes).
+
+    The pieces run on the live env, so its step and curriculum counters advance; use it for timing only."""
     n, a, dev = env.num_envs, env.num_actions, env.device
     actions = 2.0 * torch.rand(n, a, device=dev) - 1.0
     no_reset = torch.zeros(n, dtype=torch.bool, device=dev)

@@ -103,7 +103,9 @@ def _checkpoints(run_dir):
 
 
 def collect(args, task, seed, run_name):
-    """Copy one run's CSV, configs and final checkpoint into results/runs/<task>_seed<seed>/; returns (run_dir, out)."""
+    """Copy one run's CSV, configs and final checkpoint into results/runs/<task>_seed<seed>/.
+
+    Returns (run_dir, out, checkpoint file name)."""
     matches = sorted(glob.glob(os.path.join(log_root(), _experiment_name(task), f"*_{run_name}")))
     if not matches:
         raise FileNotFoundError(f"no run folder for {task} {run_name} under {log_root()}")
@@ -123,7 +125,7 @@ def collect(args, task, seed, run_name):
     for name in ("env_cfg.yaml", "train_cfg.yaml"):
         shutil.copy(os.path.join(run_dir, name), out)
     shutil.copy(models[-1], os.path.join(out, "model_final.pt"))
-    return run_dir, out
+    return run_dir, out, os.path.basename(models[-1])
 
 
 def evaluate_all(args, collected: dict, concurrent: int) -> dict:
@@ -137,18 +139,17 @@ def evaluate_all(args, collected: dict, concurrent: int) -> dict:
     while pending:
         batch, pending = pending[: args.parallel], pending[args.parallel:]
         procs = []
-        for (task, seed), (run_dir, out) in batch:
+        for (task, seed), (run_dir, out, checkpoint) in batch:
             play = [sys.executable, os.path.join(SCRIPTS, "play.py"), f"--task={task}", f"--load_run={run_dir}",
                     f"--episodes={args.eval_episodes}", f"--num_envs={min(args.eval_episodes, 1000)}", "--headless"]
-            procs.append((task, seed, run_dir, out, subprocess.Popen(play)))
-        for task, seed, run_dir, out, proc in procs:
+            procs.append((task, seed, run_dir, out, checkpoint, subprocess.Popen(play)))
+        for task, seed, run_dir, out, checkpoint, proc in procs:
             if proc.wait() != 0:
                 print(f"[experiment] {task} seed {seed}: evaluation exited {proc.returncode}", file=sys.stderr)
                 continue
             shutil.copy(os.path.join(run_dir, "eval.json"), os.path.join(out, "eval.json"))
-            checkpoint = _checkpoints(run_dir)[-1]
             meta = {"task": task, "seed": seed, "run_dir": os.path.relpath(run_dir, GRASP_GYM_ROOT_DIR), "card": card,
-                    "checkpoint": os.path.basename(checkpoint), "concurrent_runs": concurrent,
+                    "checkpoint": checkpoint, "concurrent_runs": concurrent,
                     "max_iterations": args.max_iterations, "overrides": args.overrides}
             with open(os.path.join(out, "meta.json"), "w") as f:
                 json.dump(meta, f, indent=1)

@@ -42,3 +42,14 @@ def test_matches_rsl_rl_logger_including_more_than_100_ends_at_once(tmp_path):
             assert torch.allclose(torch.tensor(sorted(logger.rewbuffer)), torch.tensor(sorted(reference.rewbuffer)))
             assert sorted(logger.lenbuffer) == sorted(reference.lenbuffer)
     assert len(logger.ep_extras) == len(reference.ep_extras) == 4
+
+
+def test_refuses_a_logger_with_rnd_buffers(tmp_path):
+    logger = Logger(str(tmp_path), {"algorithm": {"rnd_cfg": {"weight": 1.0}}, "logger": "tensorboard"}, {}, 2,
+                    False, 1, 0, "cpu")
+    try:
+        DeviceEpisodeLogger.from_logger(logger)
+    except ValueError as err:
+        assert "RND" in str(err)
+    else:
+        raise AssertionError("an RND logger was taken over")

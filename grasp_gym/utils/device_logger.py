@@ -17,6 +17,8 @@ class DeviceEpisodeLogger(Logger):
     @classmethod
     def from_logger(cls, logger: Logger) -> "DeviceEpisodeLogger":
         """Take over a constructed Logger (its config, writer state and buffers) and add the device rings."""
+        if logger.cfg["algorithm"].get("rnd_cfg"):
+            raise ValueError("DeviceEpisodeLogger keeps no RND reward buffers; keep rsl-rl's Logger with rnd_cfg")
         new = cls.__new__(cls)
         new.__dict__.update(logger.__dict__)
         new._init_rings()
@@ -32,9 +34,7 @@ class DeviceEpisodeLogger(Logger):
         self._ring_filled = torch.zeros((), dtype=torch.long, device=dev)
 
     def process_env_step(self, rewards, dones, extras, intrinsic_rewards=None) -> None:
-        """Like Logger.process_env_step, without a host sync (RND's extra buffers go the parent's way)."""
-        if intrinsic_rewards is not None:
-            return super().process_env_step(rewards, dones, extras, intrinsic_rewards)
+        """Like Logger.process_env_step, without a host sync (no RND: from_logger refuses it)."""
         if self.writer is None:
             return
         if "episode" in extras:
@@ -67,6 +67,6 @@ class DeviceEpisodeLogger(Logger):
 
     def log(self, *args, **kwargs) -> None:
         """rsl-rl's log(), after the deques are brought up to date."""
-        if self.writer is not None and not hasattr(self, "erewbuffer"):
+        if self.writer is not None:
             self.sync_buffers()
         super().log(*args, **kwargs)

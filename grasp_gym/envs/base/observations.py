@@ -41,9 +41,9 @@ class ObservationBuilder:
                     for t, w in zip(names, widths)
                 ])
 
-            noise_on = noisy and self.add_noise
-            vec = {"noise": per_entry(lambda t: self.noise_scales.get(t, 0.0) * self.noise_level if noise_on else 0.0)}
-            vec["any_noise"] = bool(vec["noise"].abs().sum() > 0)
+            amplitude = {t: self.noise_scales.get(t, 0.0) * self.noise_level if noisy and self.add_noise else 0.0
+                         for t in names}
+            vec = {"noise": per_entry(amplitude.get), "any_noise": any(a != 0.0 for a in amplitude.values())}
             if self.minmax:
                 vec["low"] = per_entry(lambda t: self.bounds[t][0])
                 vec["span"] = per_entry(lambda t: self.bounds[t][1]) - vec["low"]
