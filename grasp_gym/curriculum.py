@@ -12,6 +12,8 @@ class Curriculum:
 
     Call ``step(d_mid, grasped)`` once per env step before the reward is computed, then read ``weights``
     (term -> Tensor[num_envs]); call ``reset(env_ids)`` for finished episodes and put ``log()`` in extras["log"].
+    ``step`` is ``advance()`` (host: step counter, stage row) + ``update(d_mid, grasped)`` (device only, no
+    Python state, so an env can record it in a CUDA graph); every tensor is updated in place for the same reason.
     """
 
     def __init__(self, cfg: Any, term_names: Sequence[str], num_envs: int, device: str | torch.device = "cpu"):
@@ -79,7 +81,11 @@ class Curriculum:
 
         self.t = 0  # env steps taken so far (host int); the step being computed has index t before step() returns
         self._t_weights = 0  # t at which the current weights were computed
-        self._weights_tensor = self._compute_weights(0)
+        self._stage_row = self.stage_weights[0].clone()  # scheduled weights of step _t_weights, [n_terms]
+        self._row_key = None  # (stage, blend fractions) that _stage_row holds: copy only when it changes
+        self._set_stage_row(0)
+        self._weights_tensor = torch.empty(n_terms, n, device=dev)
+        self._weights_tensor.copy_(self._compute_weights())
 
     # ---- schedule ------------------------------------------------------------------------------------------
     def stage_at(self, t: int) -> int:
@@ -111,9 +117,16 @@ class Curriculum:
                 w = w + f * self.stage_deltas[j]
         return w
 
-    def _compute_weights(self, t: int) -> torch.Tensor:
-        """Per-env weights [n_terms, num_envs] at step t with the dead-zone gains applied where active."""
-        base = self.stage_weights_at(t)[:, None]
+    def _set_stage_row(self, t: int) -> None:
+        """Point the device stage row at step t's scheduled weights (a device copy only when they change)."""
+        key = (self.stage_at(t), tuple(self.blend_fraction(t, j) for j in range(len(self.until) - 1)))
+        if key != self._row_key:
+            self._stage_row.copy_(self.stage_weights_at(t))
+            self._row_key = key
+
+    def _compute_weights(self) -> torch.Tensor:
+        """Per-env weights [n_terms, num_envs] of the stage row with the dead-zone gains applied where active."""
+        base = self._stage_row[:, None]
         if not self.dz_enabled:
             return base.expand(-1, self.num_envs)
         return base * torch.where(self.in_dead_zone[None, :], self.dz_gains, torch.ones_like(self.dz_gains))
@@ -121,19 +134,28 @@ class Curriculum:
     # ---- per-step API ----------------------------------------------------------------------------------------
     def step(self, d_mid: torch.Tensor, grasped: torch.Tensor) -> None:
         """Advance one env step: dead zone from d_mid (Tensor[num_envs], m) and grasped (bool), then weights."""
+        self.advance()
+        self.update(d_mid, grasped)
+
+    def advance(self) -> None:
+        """Host half of a step: the step counter and the stage row of the step being computed."""
+        self._t_weights = self.t
+        self._set_stage_row(self.t)
+        self.t += 1
+
+    def update(self, d_mid: torch.Tensor, grasped: torch.Tensor) -> None:
+        """Device half of a step (after advance): dead zone from d_mid (m) and grasped, then the weights."""
         if self.dz_enabled:
             self._update_dead_zone(d_mid.to(self.device, torch.float32), grasped.to(self.device, torch.bool))
-        self._t_weights = self.t
-        self._weights_tensor = self._compute_weights(self.t)
-        self.t += 1
+        self._weights_tensor.copy_(self._compute_weights())
 
     def _update_dead_zone(self, d_mid: torch.Tensor, grasped: torch.Tensor) -> None:
         """The dead-zone rule of docs/curriculum.md, branch-free over envs."""
         self.succeeded |= grasped
-        self.d_min = torch.minimum(self.d_min, d_mid)
+        torch.minimum(self.d_min, d_mid, out=self.d_min)
         recovered = d_mid < self.d_min + self.dz_margin
         # leaving: back under min + margin (early), hold_steps used up, or a grasp succeeded
-        self.remaining = torch.where(self.in_dead_zone, self.remaining - 1, self.remaining)
+        self.remaining -= self.in_dead_zone.long()
         leave = self.in_dead_zone & (recovered | (self.remaining <= 0) | self.succeeded)
         self.in_dead_zone &= ~leave
         # re-arm only after a recovery, so an expired hold does not restart while the env is still drifting
@@ -149,7 +171,7 @@ class Curriculum:
             enter = torch.zeros_like(enter)
         self.in_dead_zone |= enter
         self.armed &= ~enter
-        self.remaining = torch.where(enter, torch.full_like(self.remaining, self.dz_hold), self.remaining)
+        self.remaining.masked_fill_(enter, self.dz_hold)
         self.entries += enter.long()
 
     @property
@@ -183,7 +205,7 @@ class Curriculum:
         fill(self.remaining, 0)
         fill(self.entries, 0)
         if self.dz_enabled:  # the reset envs start their next step without gains
-            self._weights_tensor = self._compute_weights(self._t_weights)
+            self._weights_tensor.copy_(self._compute_weights())
 
     def log(self) -> dict[str, Any]:
         """Metrics for extras['log']; drains the Curriculum/dead_zone_entries window (mean per finished episode)."""
@@ -198,10 +220,10 @@ class Curriculum:
             out["Curriculum/dead_zone_fraction"] = self.in_dead_zone.float().mean()
             has = self._window_episodes > 0  # else repeat the last value (no episode finished in this window)
             mean = torch.where(has, self._window_entries / self._window_episodes.clamp(min=1.0), self._last_entries)
-            self._last_entries = mean
+            self._last_entries.copy_(mean)
             out["Curriculum/dead_zone_entries"] = mean
-            self._window_entries = torch.zeros_like(self._window_entries)
-            self._window_episodes = torch.zeros_like(self._window_episodes)
+            self._window_entries.zero_()
+            self._window_episodes.zero_()
         return out
 
     # ---- checkpointing ---------------------------------------------------------------------------------------
@@ -213,5 +235,6 @@ class Curriculum:
         """Restore the step counter; per-env dead-zone state starts fresh."""
         self.t = int(state["t"])
         self._t_weights = self.t  # until the next step(), report the step that comes next
+        self._set_stage_row(self.t)
         self.reset(torch.arange(self.num_envs, device=self.device), record=False)
-        self._weights_tensor = self._compute_weights(self.t)
+        self._weights_tensor.copy_(self._compute_weights())

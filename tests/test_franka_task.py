@@ -194,3 +194,46 @@ def test_observation_noise_is_uniform_within_its_scale():
     assert noise.abs().max() <= 0.01 + 1e-6 and noise.abs().max() > 0.008  # U(-0.01, 0.01)
     critic = env.compute_observations()["critic"]
     assert torch.allclose(critic[:, a:b], terms["delta"])  # the critic sees noise-free values
+
+
+def test_grip_velocity_observation_is_the_last_decision_displacement(grasp_env):
+    env = grasp_env
+    env.reset()
+    grip = lambda: env.sim.site_xpos[:, env.site_ids["grip_site"]].clone()  # noqa: E731
+    actions = torch.zeros(8, 7)
+    actions[:, 0] = 1.0  # +x at full speed: the grip site moves several mm per decision
+    env.step(actions)
+    before = grip()
+    obs, _, dones, _ = env.step(actions)
+    assert not dones.any()
+    expected = (grip() - before) / env.dt  # m/s over one decision (dt = 0.02 s)
+    assert torch.all(expected[:, 0] > 0.05)  # it moved: the check below cannot pass with zeros
+    assert torch.allclose(env.grip_vel, expected, atol=1e-5)
+    a, b = {n: (a, b) for n, a, b in env.obs_builder.layout(env._observation_terms())}["grip_vel"]
+    assert not env.cfg.normalization.minmax and env.cfg.normalization.obs_scales.grip_vel == 0.5
+    assert torch.allclose(obs["policy"][:, a:b], 0.5 * expected, atol=1e-5)
+    env.reset()
+
+
+def test_the_step_keeps_carried_state_in_place(grasp_env):
+    """What a recorded CUDA-graph step relies on: only the declared outputs are rebound by a step."""
+    env = grasp_env
+    env.reset()
+    assert env.rebound_by_step() == []
+    grip_before = env.prev_grip_pos
+
+    def rebinding_on_reset(mask):  # the mistake the check exists for: a carried buffer rebound
+        type(env)._on_reset(env, mask)
+        env.prev_grip_pos = env.prev_grip_pos.clone()
+
+    env._on_reset = rebinding_on_reset
+    try:
+        env.cfg.env.episode_length_s, saved = env.dt, env.cfg.env.episode_length_s  # every env resets each step
+        env.max_episode_length = 1
+        assert env.rebound_by_step() == ["prev_grip_pos"]
+    finally:
+        del env._on_reset
+        env.cfg.env.episode_length_s = saved
+        env.max_episode_length = int(math.ceil(saved / env.dt))
+        env.prev_grip_pos = grip_before
+    env.reset()

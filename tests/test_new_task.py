@@ -129,3 +129,9 @@ def test_the_walkthrough_shows_the_code_of_the_repo():
                 assert re.search(rf"(def|class) {node.name}\b", shown), f"{node.name} of {path} is not shown"
     assert 'task_registry.register("franka_reach_snn"' in shown
     assert f"python scripts/train.py --task={TASK}" in doc and f"python scripts/play.py --task={TASK}" in doc
+
+
+def test_the_example_task_can_be_recorded_as_a_graph(reach_env):
+    reach_env.reset()
+    assert reach_env.rebound_by_step() == []  # docs/new_task.md says so
+    reach_env.reset()

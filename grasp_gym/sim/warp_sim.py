@@ -67,6 +67,7 @@ class WarpSim:
         self.physics_graph = None
         self.kinematics_graph = None
         self.reset_graph = None
+        self.recorder = None  # a StepGraph while an env step is being recorded: graph launches go to it
         if self.is_cuda and sim_cfg.use_cuda_graph:
             self._capture_graphs()
 
@@ -124,30 +125,35 @@ class WarpSim:
             self.qpos.copy_(qpos)
             self.qvel.copy_(qvel)
 
+    @property
+    def graphs_ready(self) -> bool:
+        """Physics, kinematics and reset are all captured (what an env-step recording needs)."""
+        return None not in (self.physics_graph, self.kinematics_graph, self.reset_graph)
+
+    def _launch(self, graph, eager) -> None:
+        """Launch a captured graph (or hand it to the recorder), else run its Python launch sequence."""
+        if graph is None:
+            with wp.ScopedDevice(self.wp_device):
+                eager()
+            return
+        launch = lambda: wp.capture_launch(graph, stream=self._stream)  # noqa: E731
+        if self.recorder is not None:
+            self.recorder.record_warp(launch)
+        else:
+            launch()
+
     def step(self) -> None:
         """Advance every world by decimation physics steps, then update kinematics."""
-        with wp.ScopedDevice(self.wp_device):
-            if self.physics_graph is not None:
-                wp.capture_launch(self.physics_graph, stream=self._stream)
-            else:
-                self._physics()
+        self._launch(self.physics_graph, self._physics)
 
     def forward_kinematics(self) -> None:
         """Recompute body/site poses from qpos in every world."""
-        with wp.ScopedDevice(self.wp_device):
-            if self.kinematics_graph is not None:
-                wp.capture_launch(self.kinematics_graph, stream=self._stream)
-            else:
-                self._kinematics()
+        self._launch(self.kinematics_graph, self._kinematics)
 
     def reset_worlds(self, mask: torch.Tensor, qpos: torch.Tensor, qvel: torch.Tensor, ctrl: torch.Tensor) -> None:
         """Reset the worlds where mask is True to the given state (full-batch tensors; others untouched)."""
         self._reset_mask.copy_(mask)
-        with wp.ScopedDevice(self.wp_device):
-            if self.reset_graph is not None:
-                wp.capture_launch(self.reset_graph, stream=self._stream)
-            else:
-                self._reset()
+        self._launch(self.reset_graph, self._reset)
         m = mask.unsqueeze(-1)
         self.qpos.copy_(torch.where(m, qpos, self.qpos))
         self.qvel.copy_(torch.where(m, qvel, self.qvel))

@@ -36,5 +36,6 @@ def damped_least_squares(jac: torch.Tensor, error: torch.Tensor, damping: float)
     """Joint step dq = J^T (J J^T + damping^2 I)^-1 e for a batch of (6, n) Jacobians and 6-D errors."""
     jjt = jac @ jac.transpose(1, 2)
     eye = torch.eye(jjt.shape[-1], device=jac.device, dtype=jac.dtype)
-    x = torch.linalg.solve(jjt + (damping * damping) * eye, error.unsqueeze(-1))
+    # solve_ex: no error check, so no device-to-host sync (the matrix is SPD: damping > 0)
+    x, _ = torch.linalg.solve_ex(jjt + (damping * damping) * eye, error.unsqueeze(-1))
     return (jac.transpose(1, 2) @ x).squeeze(-1)

@@ -8,6 +8,7 @@ from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
+from grasp_gym.envs.base import step_recording
 from grasp_gym.envs.base.base_config import public_fields
 from grasp_gym.envs.base.episode_stats import EpisodeStats
 from grasp_gym.envs.base.observations import ObservationBuilder
@@ -23,7 +24,14 @@ class BaseTask(VecEnv):
     Subclasses implement the hooks: _pre_physics_step (actions -> sim.ctrl), _compute_derived (geometry
     shared by rewards and observations), _termination, _sample_reset_state, _observation_terms and
     _reward_<name> methods for every non-zero entry of cfg.rewards.scales.
+
+    State carried from one step to the next is updated in place (``x.add_()``, ``torch.where(..., out=x)``): on
+    CUDA the step is recorded once as CUDA graphs, which keep reading the buffers they were recorded with.
+    Attributes recomputed every step before anything reads them may be rebound and are listed in step_outputs;
+    a step that rebinds anything else is not recorded (a warning names it) and runs eagerly.
     """
+
+    step_outputs: tuple = ("obs_buf", "reset_buf", "time_out_buf", "nonfinite_buf")
 
     def __init__(self, cfg, sim_device: str = "cpu", headless: bool = True) -> None:
         if cfg.env.num_envs < 1:
@@ -49,10 +57,22 @@ class BaseTask(VecEnv):
         self.time_out_buf = torch.zeros(n, dtype=torch.bool, device=dev)
         self.episode_length_buf = torch.zeros(n, dtype=torch.long, device=dev)
         self.nonfinite_buf = torch.zeros(n, dtype=torch.bool, device=dev)
-        self._overflow_seen = torch.zeros(n, dtype=torch.bool, device=dev)
+        self._overflow_seen = torch.zeros(n, dtype=torch.bool, device=dev)  # sticky until the capacity check
+        self._action_in = torch.zeros(n, self.num_actions, device=dev)  # the graph's fixed input
         self.extras: dict = {}
+        self.step_extras: dict = {}  # task entries of extras, device buffers written in place by the step
+        self.capture_step_enabled = True  # False: step eagerly even where a recording exists (benchmarks)
+        self._step_graph = None
+        self._step_outputs: dict = {}
+        self._eager_steps = 0
+        self._record_failed = False
 
         self._init_buffers()
+        # what the ending episodes achieved, copied before the reset clears it (valid where dones; evaluation reads
+        # it): device buffers written in place, so extras["final"] is the same dict every step
+        outcome = self._episode_outcome()
+        if outcome:
+            self.step_extras["final"] = {k: torch.zeros_like(v) for k, v in outcome.items()}
         self._prepare_reward_function()
         self.curriculum = self._init_curriculum()
         self.obs_builder = ObservationBuilder(cfg, dev)
@@ -69,18 +89,28 @@ class BaseTask(VecEnv):
 
     # ------------------------------------------------------------------ rsl-rl VecEnv
     def get_observations(self) -> TensorDict:
-        """Current observation groups ("policy", "critic") as a TensorDict."""
-        return self.obs_buf
+        """Current observation groups ("policy", "critic") as a TensorDict (a copy once the step is a graph)."""
+        return self.obs_buf.clone() if self._step_graph is not None else self.obs_buf
 
     @torch.inference_mode()
     def step(self, actions: torch.Tensor):
-        """Apply actions, advance decimation physics steps and return (obs, rewards, dones, extras)."""
-        clip = self.cfg.control.clip_actions
-        self.actions = torch.clamp(actions.to(self.device), -clip, clip)
-        self._pre_physics_step(self.actions)
-        self.sim.step()
-        self.post_physics_step()
-        return self.obs_buf, self.rew_buf, self.reset_buf.long(), self.extras
+        """Apply actions, advance decimation physics steps and return (obs, rewards, dones, extras).
+
+        On CUDA (sim.capture_env_step) the device part of the step is recorded once, on the third call, and
+        replayed from then on as a few graph launches; the host part (counters, logging) runs every call."""
+        self._action_in.copy_(actions)
+        self._host_pre_step()
+        if self._step_graph is None and self._should_record_step():
+            self._record_step()
+        if self._step_graph is not None and self.capture_step_enabled:
+            self._step_graph.replay()
+            step_recording.rebind(self, self._step_outputs)  # eager calls (reset, parts) may have rebound them
+        else:
+            self._device_step()
+            self._eager_steps += 1
+        self._host_post_step()
+        obs = self.obs_buf.clone() if self._step_graph is not None else self.obs_buf  # replays overwrite obs_buf
+        return obs, self.rew_buf, self.reset_buf.long(), self.extras
 
     @torch.inference_mode()
     def reset(self) -> TensorDict:
@@ -88,13 +118,27 @@ class BaseTask(VecEnv):
         self.reset_envs(torch.ones(self.num_envs, dtype=torch.bool, device=self.device))
         self._compute_derived()
         self.obs_buf = self.compute_observations()
+        self.extras = dict(self.step_extras)
         return self.obs_buf
 
     # ------------------------------------------------------------------ step skeleton
+    def _host_pre_step(self) -> None:
+        """Python-side counters of a step (before the device part, which reads the curriculum's stage row)."""
+        self.common_step_counter += 1
+        if self.curriculum is not None:
+            self.curriculum.advance()
+
+    def _device_step(self) -> None:
+        """Everything on the device: clip, control, physics, post-physics; no host sync, no Python state."""
+        clip = self.cfg.control.clip_actions
+        torch.clamp(self._action_in, -clip, clip, out=self.actions)
+        self._pre_physics_step(self.actions)
+        self.sim.step()
+        self.post_physics_step()
+
     def post_physics_step(self) -> None:
         """Counters -> derived quantities -> curriculum -> termination -> reward -> reset -> observations."""
         self.episode_length_buf += 1
-        self.common_step_counter += 1
         self.nonfinite_buf = self._nonfinite_worlds()
         self._overflow_seen |= self.sim.capacity_overflow()
         self._compute_derived()
@@ -102,15 +146,40 @@ class BaseTask(VecEnv):
         self.check_termination()
         self.compute_reward()
         self.episode_stats.accumulate_metrics(self._episode_metrics())
-        self.extras = {"time_outs": self.time_out_buf.clone()}
         self.episode_stats.finish(self.reset_buf, self.nonfinite_buf)
-        if self.common_step_counter % self.cfg.sim.overflow_check_interval == 0:
-            self._check_contact_capacity()
         self.reset_envs(self.reset_buf)
         self._compute_derived(after_reset=True)
         self.obs_buf = self.compute_observations()
+
+    def _host_post_step(self) -> None:
+        """extras (persistent device buffers + the log every log_interval) and the periodic capacity check."""
+        self.extras = {"time_outs": self.time_out_buf, **self.step_extras}
         self.extras["episode"] = self.episode_stats.log_dict(self.common_step_counter, self._step_log)
         self.extras["log"] = self.extras["episode"]
+        if self.common_step_counter % self.cfg.sim.overflow_check_interval == 0:
+            self._check_contact_capacity()
+
+    # ------------------------------------------------------------------ step recording (CUDA graphs)
+    def _should_record_step(self) -> bool:
+        # two eager steps first: they build the lazy caches (observation vectors, cuBLAS handles) outside a capture
+        return (self.capture_step_enabled and self.cfg.sim.capture_env_step and self.sim.is_cuda
+                and self.sim.graphs_ready and not self._record_failed and self._eager_steps >= 2)
+
+    def _record_step(self) -> None:
+        """Record _device_step as a StepGraph; where that fails, warn once and stay eager (state is untouched)."""
+        recorded = step_recording.record_step(self, self._device_step)
+        if recorded is None:
+            self._record_failed = True
+            return
+        self._step_graph, self._step_outputs = recorded
+
+    def rebound_by_step(self) -> list:
+        """Run one step eagerly; name what it rebinds outside step_outputs ([] = safe to record as a graph)."""
+        with torch.inference_mode():
+            self._host_pre_step()  # host counters are not part of a recording
+            snap = step_recording.snapshot(self)
+            self._device_step()
+        return step_recording.unexpected_rebinds(self, step_recording.rebound_since(self, snap))
 
     def check_termination(self) -> None:
         """Time-outs, task terminations and non-finite worlds set reset_buf."""
@@ -148,9 +217,10 @@ class BaseTask(VecEnv):
         qpos, qvel, ctrl = self._sample_reset_state(mask)
         self.sim.reset_worlds(mask, qpos, qvel, ctrl)
         self.episode_length_buf.masked_fill_(mask, 0)
-        self._overflow_seen.masked_fill_(mask, False)
         if self.curriculum is not None:
             self.curriculum.reset(mask)
+        for name, value in self._episode_outcome().items():
+            self.step_extras["final"][name].copy_(value)
         self._on_reset(mask)
 
     def _nonfinite_worlds(self) -> torch.Tensor:
@@ -214,6 +284,10 @@ class BaseTask(VecEnv):
 
     def _on_reset(self, mask: torch.Tensor) -> None:
         """Clear task buffers of the envs in mask."""
+
+    def _episode_outcome(self) -> dict:
+        """Per-env results of an episode (success flags, times) handed to evaluation in extras["final"]."""
+        return {}
 
     def _observation_terms(self) -> dict:
         raise NotImplementedError(f"{type(self).__name__} must return its observation terms")

@@ -42,7 +42,7 @@ class EpisodeStats:
         count = self.window_episodes.clamp(min=1.0)
         has = self.window_episodes > 0
         means = torch.where(has, self._window / count, self._last)
-        self._last = means
+        self._last.copy_(means)  # in place: a recorded step graph holds these buffers
         self._window.zero_()
         out = {}
         for i, name in enumerate(self.names):

@@ -17,6 +17,8 @@ FINGER_ACTUATORS = ["finger_actuator1", "finger_actuator2"]
 class FrankaGrasp(BaseTask):
     """Panda + Franka Hand over a table with one cube; end-effector (7) or joint (9) actions."""
 
+    step_outputs = BaseTask.step_outputs + ("geo", "grip_vel")  # recomputed every step before they are read
+
     # ------------------------------------------------------------------ setup
     def _init_buffers(self) -> None:
         need = {"ee": 7, "joint": 9}.get(self.cfg.control.mode)
@@ -78,7 +80,7 @@ class FrankaGrasp(BaseTask):
 
     def _update_curriculum(self) -> None:
         if self.curriculum is not None:
-            self.curriculum.step(self.geo.d_mid, self.geo.grasped)
+            self.curriculum.update(self.geo.d_mid, self.geo.grasped)
 
     # ------------------------------------------------------------------ control
     def _pre_physics_step(self, actions: torch.Tensor) -> None:
@@ -114,13 +116,13 @@ class FrankaGrasp(BaseTask):
             sim, self.site_ids, self.finger_qadr, self.finger_act, self.cube_qadr, contacts, self.cfg.rewards,
             self.cube_half, self.cube_rest_z,
         )
-        self.grip_vel = (self.geo.grip_pos - self.prev_grip_pos) / self.dt
-        self.prev_grip_pos = self.geo.grip_pos.clone()
-
-    def post_physics_step(self) -> None:
-        super().post_physics_step()
-        # after resets the derived state was recomputed: new episodes start with zero velocity
-        self.grip_vel = torch.where(self.episode_length_buf.unsqueeze(1) == 0, 0.0, self.grip_vel)
+        if after_reset:
+            # the worlds that kept going keep this step's velocity; new episodes start at rest (_on_reset set
+            # their previous position to the new one)
+            self.grip_vel = torch.where(self.reset_buf.unsqueeze(1), 0.0, self.grip_vel)
+        else:
+            self.grip_vel = (self.geo.grip_pos - self.prev_grip_pos) / self.dt
+            self.prev_grip_pos.copy_(self.geo.grip_pos)  # in place: carried to the next step
 
     def _termination(self) -> torch.Tensor:
         cube = self.geo.cube_pos
@@ -145,28 +147,27 @@ class FrankaGrasp(BaseTask):
         return qpos, self.default_qvel.expand(n, -1), ctrl
 
     def _on_reset(self, mask: torch.Tensor) -> None:
-        # outcome of the episodes ending now, kept before it is cleared (valid where dones; read by evaluation)
-        self.extras["final"] = {
-            "grasp_success": self.grasp_success.clone(),
-            "lift_success": self.lift_success.clone(),
-            "time_to_grasp": self.time_to_grasp.clone(),  # decisions, -1 = never
-        }
         self.grasp_streak.masked_fill_(mask, 0)
         self.grasp_success.masked_fill_(mask, False)
         self.lift_success.masked_fill_(mask, False)
         self.time_to_grasp.masked_fill_(mask, -1)
         grip = self.sim.site_xpos[:, self.site_ids["grip_site"]]
-        self.prev_grip_pos = torch.where(mask.unsqueeze(1), grip, self.prev_grip_pos)
+        torch.where(mask.unsqueeze(1), grip, self.prev_grip_pos, out=self.prev_grip_pos)
 
     # ------------------------------------------------------------------ success bookkeeping
     def check_termination(self) -> None:
         geo, hold = self.geo, self.cfg.success.hold_steps
-        self.grasp_streak = torch.where(geo.grasped, self.grasp_streak + 1, torch.zeros_like(self.grasp_streak))
+        # carried state is updated in place (a recorded step graph reads these buffers every replay)
+        self.grasp_streak.add_(1).mul_(geo.grasped)
         newly = (self.grasp_streak >= hold) & ~self.grasp_success
-        self.time_to_grasp = torch.where(newly, self.episode_length_buf, self.time_to_grasp)
+        torch.where(newly, self.episode_length_buf, self.time_to_grasp, out=self.time_to_grasp)
         self.grasp_success |= self.grasp_streak >= hold
         self.lift_success |= geo.lifted & (self.grasp_streak >= hold)
         super().check_termination()
+
+    def _episode_outcome(self) -> dict:
+        return {"grasp_success": self.grasp_success, "lift_success": self.lift_success,
+                "time_to_grasp": self.time_to_grasp}  # decisions, -1 = never
 
     def _episode_metric_names(self) -> list:
         return ["Success/grasp", "Success/lift"]

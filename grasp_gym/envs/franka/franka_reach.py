@@ -21,15 +21,16 @@ class FrankaReach(FrankaGrasp):
 
     def _on_reset(self, mask: torch.Tensor) -> None:
         super()._on_reset(mask)
-        # the outcome of the episodes ending now, for evaluation (in place of the grasp flags, always 0 here)
-        final = {"reach_success": self.reach_success, "time_to_reach": self.time_to_reach}
-        self.extras["final"] = {k: v.clone() for k, v in final.items()}
         self.reach_streak.masked_fill_(mask, 0)
         self.reach_success.masked_fill_(mask, False)
         self.time_to_reach.masked_fill_(mask, -1)
         u = torch.rand(self.num_envs, 3, device=self.device)
         sample = self.target_low + u * (self.target_high - self.target_low)
-        self.target_pos = torch.where(mask.unsqueeze(1), sample, self.target_pos)
+        torch.where(mask.unsqueeze(1), sample, self.target_pos, out=self.target_pos)  # in place: carried state
+
+    def _episode_outcome(self) -> dict:
+        # handed to evaluation in place of the grasp flags (always 0 here)
+        return {"reach_success": self.reach_success, "time_to_reach": self.time_to_reach}
 
     def target_distance(self) -> torch.Tensor:
         """Distance from the grip site to the target point per env (m)."""
@@ -38,9 +39,9 @@ class FrankaReach(FrankaGrasp):
     def check_termination(self) -> None:
         # success as for the grasp: within reach_tolerance for success.hold_steps consecutive decisions
         near = self.target_distance() < self.cfg.rewards.reach_tolerance
-        self.reach_streak = (self.reach_streak + 1) * near
+        self.reach_streak.add_(1).mul_(near)  # carried state in place (a recorded step graph reads the buffers)
         newly = (self.reach_streak >= self.cfg.success.hold_steps) & ~self.reach_success
-        self.time_to_reach = torch.where(newly, self.episode_length_buf, self.time_to_reach)
+        torch.where(newly, self.episode_length_buf, self.time_to_reach, out=self.time_to_reach)
         self.reach_success |= newly
         super().check_termination()
 
