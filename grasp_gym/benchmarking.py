@@ -45,10 +45,10 @@ def measure_raw_physics(sim, steps: int, repeats: int) -> float:
     return sim.num_worlds * k * steps / statistics.median(times)
 
 
-def measure_env_step(env, steps: int, repeats: int) -> dict:
-    """env.step with uniform random actions: env-steps/s (all envs) and ms per step."""
+def _time_steps(env, steps: int, repeats: int) -> float:
+    """Median seconds of `steps` env.step calls with uniform random actions (after a warm-up)."""
     n, a = env.num_envs, env.num_actions
-    for _ in range(10):  # warm-up: kernels, allocator
+    for _ in range(10):  # warm-up: kernels, allocator, the step recording on CUDA
         env.step(2.0 * torch.rand(n, a, device=env.device) - 1.0)
     times = []
     for _ in range(repeats):
@@ -58,8 +58,70 @@ def measure_env_step(env, steps: int, repeats: int) -> dict:
             env.step(2.0 * torch.rand(n, a, device=env.device) - 1.0)
         _sync(env.device)
         times.append(time.perf_counter() - start)
-    t = statistics.median(times)
-    return {"env_steps_per_s": n * steps / t, "env_step_ms": 1e3 * t / steps}
+    return statistics.median(times)
+
+
+def measure_env_step(env, steps: int, repeats: int) -> dict:
+    """env.step with uniform random actions: env-steps/s (all envs) and ms per step, as recorded graphs (where
+    the env records its step) and eagerly."""
+    n = env.num_envs
+    t = _time_steps(env, steps, repeats)
+    out = {"env_steps_per_s": n * steps / t, "env_step_ms": 1e3 * t / steps,
+           "step_graph_launches": env._step_graph.num_launches if env._step_graph is not None else 0}
+    env.capture_step_enabled = False
+    try:
+        t = _time_steps(env, steps, repeats)
+    finally:
+        env.capture_step_enabled = True
+    out.update(env_steps_per_s_eager=n * steps / t, env_step_ms_eager=1e3 * t / steps)
+    return out
+
+
+def measure_graph_agreement(build_env, steps: int, seed: int = 0) -> dict:
+    """Same seed, same actions: the recorded step against eager steps, and eager against eager again.
+
+    build_env(capture: bool) makes a fresh env. The eager-eager spread is the simulator's own (mujoco_warp orders
+    contacts by atomics), the yardstick for the eager-recorded difference. Reports max |obs| / |reward| differences
+    over the first 10 steps and over all `steps`, and how many done flags differ."""
+    def rollout(capture: bool):
+        torch.manual_seed(seed)
+        env = build_env(capture)
+        gen = torch.Generator(device=env.device).manual_seed(seed + 1)  # actions apart from the env's RNG
+        obs, rew, done = [], [], []
+        for _ in range(steps):
+            a = 2.0 * torch.rand(env.num_envs, env.num_actions, device=env.device, generator=gen) - 1.0
+            o, r, d, _ = env.step(a)
+            obs.append(o["policy"].clone())
+            rew.append(r.clone())
+            done.append(d.clone())
+        recorded = env._step_graph is not None
+        del env
+        return torch.stack(obs), torch.stack(rew), torch.stack(done), recorded
+
+    eager = rollout(False)
+    again = rollout(False)
+    graph = rollout(True)
+
+    def diff(x, y, prefix):
+        early = min(10, steps)
+        return {
+            f"{prefix}_obs_max_diff_10": float((x[0][:early] - y[0][:early]).abs().max()),
+            f"{prefix}_obs_max_diff": float((x[0] - y[0]).abs().max()),
+            f"{prefix}_reward_max_diff": float((x[1] - y[1]).abs().max()),
+            f"{prefix}_done_mismatches": int((x[2] != y[2]).sum()),
+        }
+
+    return {"steps": steps, "recorded": graph[3], **diff(eager, again, "eager_vs_eager"),
+            **diff(eager, graph, "eager_vs_graph")}
+
+
+def _eager_step(env, actions) -> None:
+    """One env.step with the graph replay switched off (the same Python launches as without a recording)."""
+    env.capture_step_enabled = False
+    try:
+        env.step(actions)
+    finally:
+        env.capture_step_enabled = True
 
 
 def measure_step_parts(env, steps: int) -> dict:
@@ -78,7 +140,8 @@ def measure_step_parts(env, steps: int) -> dict:
         "reward": env.compute_reward,
         "reset_empty_mask": lambda: env.reset_envs(no_reset),
         "observations": env.compute_observations,
-        "step": lambda: env.step(actions),
+        "step": lambda: env.step(actions),  # the recorded graph chain where there is one (CUDA)
+        "step_eager": lambda: _eager_step(env, actions),
     }
     out = {}
     with torch.inference_mode():
@@ -194,6 +257,17 @@ def markdown_report(results: dict) -> str:
                 lines.append(f"- {r['num_envs']} envs, {kind[6:].upper()} PPO iteration: collection "
                              f"{t['collection_s']:.3f} s + update {t['update_s']:.3f} s "
                              f"({t['collection_share']:.0%} collection){mem}")
+        if "env_steps_per_s_eager" in r:
+            lines.append(f"- {r['num_envs']} envs, env.step as {r['step_graph_launches']} graph launches "
+                         f"{r['env_step_ms']:.2f} ms, eagerly {r['env_step_ms_eager']:.2f} ms "
+                         f"({r['env_steps_per_s_eager']:,.0f} env-steps/s)")
+        if "graph_agreement" in r:
+            g = r["graph_agreement"]
+            lines.append(f"- {r['num_envs']} envs, recorded vs eager step over {g['steps']} steps (same seed and "
+                         f"actions; recorded: {g['recorded']}): max |obs diff| first 10 steps "
+                         f"{g['eager_vs_graph_obs_max_diff_10']:.2e} (eager vs eager {g['eager_vs_eager_obs_max_diff_10']:.2e}), "
+                         f"all steps {g['eager_vs_graph_obs_max_diff']:.2e} ({g['eager_vs_eager_obs_max_diff']:.2e}), "
+                         f"done mismatches {g['eager_vs_graph_done_mismatches']} ({g['eager_vs_eager_done_mismatches']})")
         if "step_parts_ms" in r:
             parts = ", ".join(f"{k} {v:.3f}" for k, v in r["step_parts_ms"].items())
             lines.append(f"- {r['num_envs']} envs, ms of each part of env.step run alone: {parts}")

@@ -20,6 +20,7 @@ from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.benchmarking import (
     markdown_report,
     measure_env_step,
+    measure_graph_agreement,
     measure_raw_physics,
     measure_soak,
     measure_step_parts,
@@ -39,7 +40,8 @@ def parse_args(argv=None):
     p.add_argument("--repeats", type=int, default=3, help="repeats per measurement (median reported)")
     p.add_argument("--train_iterations", type=int, default=None, help="PPO iterations timed per model")
     p.add_argument("--soak", type=int, default=None, help="env steps of the soak test (0 = skip)")
-    p.add_argument("--sections", default="physics,env,parts,inference,train,soak")
+    p.add_argument("--graph_steps", type=int, default=None, help="steps of the recorded-vs-eager check")
+    p.add_argument("--sections", default="physics,env,graph,parts,inference,train,soak")
     p.add_argument("--out_dir", default=os.path.join(GRASP_GYM_ROOT_DIR, "benchmarks"))
     args = p.parse_args(argv)
     cuda = args.device.startswith("cuda")
@@ -50,8 +52,9 @@ def parse_args(argv=None):
         p.error("--num_envs must be positive")
     args.steps = args.steps or (200 if cuda else 10)
     args.train_iterations = args.train_iterations or (10 if cuda else 2)
+    args.graph_steps = args.graph_steps or (100 if cuda else 5)
     args.soak = (10_000_000 if cuda else 2_000) if args.soak is None else args.soak
-    unknown = set(args.sections.split(",")) - {"physics", "env", "parts", "inference", "train", "soak"}
+    unknown = set(args.sections.split(",")) - {"physics", "env", "graph", "parts", "inference", "train", "soak"}
     if unknown:
         p.error(f"unknown --sections {sorted(unknown)}")
     return args
@@ -88,6 +91,12 @@ def main(argv=None) -> int:
             row.update(measure_env_step(env, args.steps, args.repeats))
             if "physics_steps_per_s" in row:
                 row["env_vs_ceiling"] = row["env_steps_per_s"] / (row["physics_steps_per_s"] / decimation)
+        if "graph" in sections and n == args.num_envs[0]:
+            del env  # the check builds its own envs (same seed): free this one's memory meanwhile
+            build = lambda capture: make_env(args.task, n, args.device,  # noqa: E731
+                                             [f"sim.capture_env_step={str(capture).lower()}"])[0]
+            row["graph_agreement"] = measure_graph_agreement(build, args.graph_steps)
+            env, train_cfg = make_env(args.task, n, args.device)
         if "parts" in sections:
             row["step_parts_ms"] = measure_step_parts(env, args.steps // 4 or 1)
         if "inference" in sections:

@@ -22,7 +22,10 @@ def test_cpu_benchmark_writes_json_and_markdown(tmp_path):
     assert result["card"] == "cpu" and row["num_envs"] == 4
     for key in ("physics_steps_per_s", "env_steps_per_s", "snn_forward_ms_eager", "ann_forward_ms"):
         assert row[key] > 0
-    assert set(row["step_parts_ms"]) >= {"physics", "derived", "reward", "reset_empty_mask", "step"}
+    assert set(row["step_parts_ms"]) >= {"physics", "derived", "reward", "reset_empty_mask", "step", "step_eager"}
+    g = row["graph_agreement"]  # on the CPU nothing is recorded: eager vs eager, the same seed and actions
+    assert g["recorded"] is False and g["steps"] == 5 and g["eager_vs_graph_done_mismatches"] == 0
+    assert row["step_graph_launches"] == 0 and row["env_steps_per_s_eager"] > 0
     assert min(row["step_parts_ms"].values()) > 0
     assert row["train_snn"]["iterations_timed"] == 1 and row["train_ann"]["env_steps_per_s"] > 0
     assert row["soak"] == {**row["soak"], "nonfinite_worlds_reset": 0, "nan_observations": 0}
