@@ -141,13 +141,15 @@ def evaluate_all(args, collected: dict, concurrent: int) -> dict:
         procs = []
         for (task, seed), (run_dir, out, checkpoint) in batch:
             play = [sys.executable, os.path.join(SCRIPTS, "play.py"), f"--task={task}", f"--load_run={run_dir}",
-                    f"--episodes={args.eval_episodes}", f"--num_envs={min(args.eval_episodes, 1000)}", "--headless"]
+                    f"--episodes={args.eval_episodes}", f"--num_envs={min(args.eval_episodes, 1000)}", "--headless",
+                    "--no_progress", "--curve"]  # every checkpoint: success vs env steps of the deterministic policy
             procs.append((task, seed, run_dir, out, checkpoint, subprocess.Popen(play)))
         for task, seed, run_dir, out, checkpoint, proc in procs:
             if proc.wait() != 0:
                 print(f"[experiment] {task} seed {seed}: evaluation exited {proc.returncode}", file=sys.stderr)
                 continue
-            shutil.copy(os.path.join(run_dir, "eval.json"), os.path.join(out, "eval.json"))
+            for name in ("eval.json", "eval_curve.json"):
+                shutil.copy(os.path.join(run_dir, name), os.path.join(out, name))
             meta = {"task": task, "seed": seed, "run_dir": os.path.relpath(run_dir, GRASP_GYM_ROOT_DIR), "card": card,
                     "checkpoint": checkpoint, "concurrent_runs": concurrent,
                     "max_iterations": args.max_iterations, "overrides": args.overrides}

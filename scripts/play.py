@@ -2,6 +2,7 @@
 
     python scripts/play.py --task=franka_grasp_snn [--load_run RUN] [--checkpoint IT] [--episodes 1000]
         [--num_envs N] [--video [--video_envs 1] [--video_steps N]] [--export [jit,onnx]] [--set env.x=...]
+    python scripts/play.py --task=franka_grasp_snn --load_run RUN --curve   # every checkpoint -> eval_curve.json
 
 Runs are looked up in $GRASP_GYM_LOG_DIR/<experiment_name>/ (default: the repo's logs/), latest run and highest
 checkpoint unless named. The policy acts deterministically (the actor's mean action).
@@ -24,6 +25,8 @@ PLAY_PARAMETERS = [
     {"name": "--export", "nargs": "?", "const": DEFAULT_FORMATS, "default": None, "metavar": "FORMATS",
      "help": f"export the actor into <run>/exported/ (comma list, default {DEFAULT_FORMATS})"},
     {"name": "--no_progress", "action": "store_true", "default": False, "help": "no progress bars"},
+    {"name": "--curve", "action": "store_true", "default": False,
+     "help": "evaluate every checkpoint of the run up to the chosen one (oldest first) into <run>/eval_curve.json"},
 ]
 
 
@@ -47,6 +50,27 @@ def _write_json(path: str, data: dict) -> None:
         if os.path.exists(partial):
             os.remove(partial)
         raise type(err)(f"cannot write {path}: {err.strerror or err}") from None
+
+
+def evaluate_curve(env, runner, final_path: str, args, progress: bool) -> list:
+    """Evaluate each model_<it>.pt of the run before final_path (args.episodes each) into <run>/eval_curve.json.
+
+    Success vs training progress of the deterministic policy; the final checkpoint is evaluated by play() after
+    this and appended. The runner is left holding the final checkpoint."""
+    from grasp_gym.utils.evaluation import evaluate_policy
+    from grasp_gym.utils.helpers import _model_iterations
+
+    run_dir = os.path.dirname(final_path)
+    models = _model_iterations(run_dir)
+    final_it = next(it for it, name in models.items() if name == os.path.basename(final_path))
+    curve = []
+    for it in sorted(i for i in models if i < final_it):
+        runner.load(os.path.join(run_dir, models[it]), map_location=str(args.rl_device))
+        result = evaluate_policy(env, runner.get_inference_policy(device=env.device), args.episodes, progress=progress)
+        curve.append({"iteration": it, **result})
+        print(f"[play] {models[it]}: grasp {100 * result.get('grasp_rate', 0.0):.1f} %")
+    runner.load(final_path, map_location=str(args.rl_device))
+    return curve
 
 
 def play(args) -> dict:
@@ -87,6 +111,7 @@ def play(args) -> dict:
     rounds = -(-args.episodes // env.num_envs)
     print(f"[play] evaluating {args.episodes} episodes on {env.num_envs} envs ({env.device}), up to {rounds} "
           f"episode(s) per env of {env.max_episode_length} decisions")
+    curve = evaluate_curve(env, runner, path, args, progress) if args.curve else None
     result = evaluate_policy(env, policy, args.episodes, progress=progress)
     result.update({"task": args.task, "checkpoint": path, "iteration": runner.current_learning_iteration,
                    "device": str(env.device)})
@@ -94,6 +119,10 @@ def play(args) -> dict:
     eval_path = os.path.join(run_dir, "eval.json")
     _write_json(eval_path, result)
     print(f"[play] wrote {eval_path}")
+    if curve is not None:
+        curve_path = os.path.join(run_dir, "eval_curve.json")
+        _write_json(curve_path, {"task": args.task, "episodes_per_point": args.episodes, "points": curve + [result]})
+        print(f"[play] wrote {curve_path}")
 
     if args.video:
         video_path = os.path.join(run_dir, f"play_{stem}.mp4")

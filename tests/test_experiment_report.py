@@ -54,3 +54,21 @@ def test_report_draws_figures_and_table(tmp_path):
     assert "Not run yet: SNN vanilla, ANN vanilla." in text
     for png in ("success_vs_steps.png", "return_vs_steps.png", "reward_components.png"):
         assert os.path.getsize(tmp_path / png) > 1000
+
+
+def test_time_to_threshold_uses_the_checkpoint_evaluations(tmp_path):
+    runs = tmp_path / "runs"
+    for task, with_curve in (("franka_grasp_snn", True), ("franka_grasp_ann", False)):
+        folder = runs / f"{task}_seed1"
+        folder.mkdir(parents=True)
+        events = tmp_path / f"ev_{task}"
+        _write_events(str(events), [0.0, 0.1, 0.2])  # training success stays low: the stochastic policy
+        write_csv(scalar_rows(str(events), 8192, 24), str(folder / "scalars.csv"))
+        (folder / "meta.json").write_text(json.dumps({"task": task, "seed": 1, "card": "TEST CARD"}))
+        if with_curve:  # play.py --curve: deterministic grasp rates of the checkpoints of iterations 0, 1, 2
+            points = [{"iteration": it, "grasp_rate": r, "lift_rate": 0.0} for it, r in enumerate([0.3, 0.75, 0.92])]
+            (folder / "eval_curve.json").write_text(json.dumps({"episodes_per_point": 1000, "points": points}))
+    text = open(write_report(str(tmp_path))).read()
+    # wall-clock after iterations 0, 1, 2: 1.5, 3.0, 4.5 s; 50 % and 70 % first reached at iteration 1, 80 and 90 at 2
+    assert "| franka_grasp_snn_seed1 | 3 s | 3 s | 4 s | 4 s | 1 |" in text
+    assert "| franka_grasp_ann_seed1 *(train)* | — | — | — | — | 1 |" in text

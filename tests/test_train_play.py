@@ -217,6 +217,21 @@ def test_play_exports_reproduce_the_policy(played):
     torch.testing.assert_close(out, ref, atol=1e-5, rtol=1e-5)
 
 
+def test_play_curve_evaluates_every_checkpoint_oldest_first(log_dir, trained, played):
+    p = run_script("play.py", "--task", TASK, "--num_envs", "4", "--episodes", "4", "--set", SHORT, "--load_run",
+                   trained, "--curve", "--no_progress", log_dir=log_dir)
+    assert p.returncode == 0, p.stderr[-3000:]
+    with open(os.path.join(trained, "eval_curve.json")) as f:
+        curve = json.load(f)
+    points = curve["points"]
+    assert curve["episodes_per_point"] == 4 and [pt["iteration"] for pt in points] == [0, 1]
+    assert [os.path.basename(pt["checkpoint"]) for pt in points if "checkpoint" in pt] == ["model_1.pt"]
+    for pt in points:
+        assert pt["episodes"] == 4 and pt["grasp_rate"] == pt["grasp_successes"] / 4
+    with open(os.path.join(trained, "eval.json")) as f:  # the final point is the run's evaluation
+        assert json.load(f) == points[-1]
+
+
 # ------------------------------------------------------------------------------------------------ evaluation
 def test_wilson_interval():
     n = 16

@@ -38,22 +38,41 @@ def load_runs(runs_dir: str) -> dict:
         if os.path.isfile(eval_path):
             with open(eval_path) as f:
                 run["eval"] = json.load(f)
+        run["curve"] = eval_curve_rows(os.path.join(folder, "eval_curve.json"), run["rows"])
         runs[meta["task"]].append(run)
     return dict(runs)
 
 
-def _curve(runs: list, key: str):
-    """(env_steps, mean, std) over seeds, truncated to the shortest run."""
+def eval_curve_rows(path: str, rows: list) -> list | None:
+    """play.py --curve points joined with the training rows: [{iteration, env_steps, wall_s, grasp, lift}].
+
+    None where the run has no eval_curve.json; points whose iteration the rows lack are dropped."""
+    if not os.path.isfile(path):
+        return None
+    with open(path) as f:
+        points = json.load(f)["points"]
+    by_iteration = {int(r["iteration"]): r for r in rows}
+    out = []
+    for pt in points:
+        row = by_iteration.get(int(pt["iteration"]))
+        if row is not None:
+            out.append({"iteration": int(pt["iteration"]), "env_steps": row["env_steps"], "wall_s": row["wall_s"],
+                        "Eval/grasp": pt.get("grasp_rate"), "Eval/lift": pt.get("lift_rate")})
+    return out
+
+
+def _curve(runs: list, key: str, source: str = "rows"):
+    """(env_steps, mean, std) over seeds, truncated to the shortest run; source "rows" (training log) or "curve"."""
     import numpy as np
 
-    series = [[r[key] if r[key] is not None else np.nan for r in run["rows"]] for run in runs]
+    series = [[r[key] if r[key] is not None else np.nan for r in run[source]] for run in runs]
     length = min(len(s) for s in series)
     values = np.array([s[:length] for s in series], dtype=float)
-    steps = np.array([r["env_steps"] for r in runs[0]["rows"][:length]], dtype=float)
+    steps = np.array([r["env_steps"] for r in runs[0][source][:length]], dtype=float)
     return steps, np.nanmean(values, axis=0), np.nanstd(values, axis=0)
 
 
-def plot_curves(runs: dict, key: str, ylabel: str, path: str, scale: float = 1.0) -> None:
+def plot_curves(runs: dict, key: str, ylabel: str, path: str, scale: float = 1.0, source: str = "rows") -> None:
     """One line per task (mean over seeds) with a ±std band, against env steps."""
     import matplotlib
 
@@ -62,7 +81,7 @@ def plot_curves(runs: dict, key: str, ylabel: str, path: str, scale: float = 1.0
 
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     for task, task_runs in sorted(runs.items()):
-        steps, mean, std = _curve(task_runs, key)
+        steps, mean, std = _curve(task_runs, key, source)
         ax.plot(steps / 1e6, scale * mean, label=f"{LABELS.get(task, task)} (n={len(task_runs)})")
         ax.fill_between(steps / 1e6, scale * (mean - std), scale * (mean + std), alpha=0.2)
     ax.set_xlabel("env steps (millions)")
@@ -135,15 +154,23 @@ def readme_text(runs: dict, energy_md: str | None = None) -> str:
     lines += ["", "Grasp success: the fraction of evaluation episodes (deterministic policy, randomized cube poses) "
               "in which both pads held the cube, squeezing, for 10 consecutive decisions; lift: the same while the "
               "cube was ≥ 4 cm above its rest height (docs/rewards.md).", "",
-              "## Wall-clock time to reach a training success rate", "",
-              "Training-time success (stochastic policy, mean of the last 5 iterations), wall-clock of collection + "
-              "update as logged by rsl-rl.", "",
+              "## Wall-clock time to reach a grasp success rate", "",
+              "Where a run has `eval_curve.json` (`play.py --curve`: every saved checkpoint evaluated with the "
+              "deterministic policy): the first checkpoint at or above the rate. Otherwise training-time success "
+              "(stochastic policy, mean of the last 5 iterations), marked *(train)*. Wall-clock: collection + update "
+              "as logged by rsl-rl, up to that iteration.", "",
               "| run | " + " | ".join(f"{int(100 * t)} %" for t in THRESHOLDS) + " | concurrent runs |",
               "|---|" + "---|" * (len(THRESHOLDS) + 1)]
     for task, task_runs in sorted(runs.items()):
         for run in task_runs:
-            cells = [_fmt_time(first_reaching(run["rows"], "Success/grasp", t)) for t in THRESHOLDS]
-            lines.append(f"| {run['name']} | " + " | ".join(cells) + f" | {run['meta'].get('concurrent_runs', 1)} |")
+            if run.get("curve"):
+                cells = [_fmt_time(next((p for p in run["curve"] if (p["Eval/grasp"] or 0) >= t), None))
+                         for t in THRESHOLDS]
+                name = run["name"]
+            else:
+                cells = [_fmt_time(first_reaching(run["rows"], "Success/grasp", t)) for t in THRESHOLDS]
+                name = f"{run['name']} *(train)*"
+            lines.append(f"| {name} | " + " | ".join(cells) + f" | {run['meta'].get('concurrent_runs', 1)} |")
     lines += ["", "![success](success_vs_steps.png)", "", "![return](return_vs_steps.png)", "",
               "![components](reward_components.png)", ""]
     if energy_md:
@@ -156,8 +183,12 @@ def write_report(results_dir: str) -> str:
     runs = load_runs(os.path.join(results_dir, "runs"))
     if not runs:
         raise FileNotFoundError(f"no runs with meta.json under {results_dir}/runs")
-    plot_curves(runs, "Success/grasp", "grasp success (training episodes, %)",
-                os.path.join(results_dir, "success_vs_steps.png"), scale=100.0)
+    success_png = os.path.join(results_dir, "success_vs_steps.png")
+    if all(run.get("curve") for task_runs in runs.values() for run in task_runs):
+        plot_curves(runs, "Eval/grasp", "grasp success (evaluation of checkpoints, %)", success_png, scale=100.0,
+                    source="curve")
+    else:
+        plot_curves(runs, "Success/grasp", "grasp success (training episodes, %)", success_png, scale=100.0)
     plot_curves(runs, "Train/mean_reward", "mean episode return", os.path.join(results_dir, "return_vs_steps.png"))
     snn = runs.get("franka_grasp_snn") or next(iter(runs.values()))
     plot_components(snn[0], os.path.join(results_dir, "reward_components.png"))
