@@ -81,24 +81,31 @@ def main(argv=None) -> int:
     card = card_name(args.device)
     results = {"card": card, "device": args.device, "date": datetime.date.today().isoformat(),
                "task": args.task, "torch": torch.__version__, "runs": []}
+    os.makedirs(args.out_dir, exist_ok=True)
+    stem = os.path.join(args.out_dir, f"{card.replace(' ', '_')}_{results['date']}")
     for n in args.num_envs:
         row = {"num_envs": n}
+        results["runs"].append(row)  # filled section by section and saved after each: a killed run keeps them
         env, train_cfg = make_env(args.task, n, args.device)
         decimation = env.cfg.sim.decimation
         if "physics" in sections:
             row["physics_steps_per_s"] = measure_raw_physics(env.sim, args.steps, args.repeats)
+            _save(stem, results)
         if "env" in sections:
             row.update(measure_env_step(env, args.steps, args.repeats))
             if "physics_steps_per_s" in row:
                 row["env_vs_ceiling"] = row["env_steps_per_s"] / (row["physics_steps_per_s"] / decimation)
+            _save(stem, results)
         if "graph" in sections and n == args.num_envs[0]:
             del env  # the check builds its own envs (same seed): free this one's memory meanwhile
             build = lambda capture: make_env(args.task, n, args.device,  # noqa: E731
                                              [f"sim.capture_env_step={str(capture).lower()}"])[0]
             row["graph_agreement"] = measure_graph_agreement(build, args.graph_steps)
+            _save(stem, results)
             env, train_cfg = make_env(args.task, n, args.device)
         if "parts" in sections:
             row["step_parts_ms"] = measure_step_parts(env, args.steps // 4 or 1)
+            _save(stem, results)
         if "inference" in sections:
             snn = dict(input_dim=env.num_obs, output_dim=env.num_actions, hidden_dim=256, timesteps=8)
             row["snn_forward_ms_eager"] = benchmark_forward({**snn, "compile": False}, n, args.device)
@@ -108,26 +115,31 @@ def main(argv=None) -> int:
             if "env_step_ms" in row:
                 best = row.get("snn_forward_ms_compiled", row["snn_forward_ms_eager"])
                 row["snn_inference_share"] = best / (row["env_step_ms"] + best)
+            _save(stem, results)
         if "train" in sections:
             for kind, task in (("snn", args.task), ("ann", args.task.replace("_snn", "_ann"))):
                 with tempfile.TemporaryDirectory() as tmp:
                     row[f"train_{kind}"] = measure_training(env, task, args.train_iterations, tmp, args.device)
+                _save(stem, results)
         if "soak" in sections and args.soak > 0 and n == args.num_envs[0]:
             row["soak"] = measure_soak(env, args.soak)
-        results["runs"].append(row)
+            _save(stem, results)
         print(json.dumps(row, indent=1))
         del env
         if args.device.startswith("cuda"):
             torch.cuda.empty_cache()
-    os.makedirs(args.out_dir, exist_ok=True)
-    stem = os.path.join(args.out_dir, f"{card.replace(' ', '_')}_{results['date']}")
+    _save(stem, results)
+    print(markdown_report(results))
+    print(f"wrote {stem}.json and {stem}.md")
+    return 0
+
+
+def _save(stem: str, results: dict) -> None:
+    """Write <stem>.json and <stem>.md with what has been measured so far."""
     with open(stem + ".json", "w") as f:
         json.dump(results, f, indent=1)
     with open(stem + ".md", "w") as f:
         f.write(markdown_report(results))
-    print(markdown_report(results))
-    print(f"wrote {stem}.json and {stem}.md")
-    return 0
 
 
 def _ann_forward_ms(env, batch, device):
