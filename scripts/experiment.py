@@ -151,12 +151,22 @@ def evaluate_all(args, collected: dict, concurrent: int) -> dict:
             for name in ("eval.json", "eval_curve.json"):
                 shutil.copy(os.path.join(run_dir, name), os.path.join(out, name))
             meta = {"task": task, "seed": seed, "run_dir": os.path.relpath(run_dir, GRASP_GYM_ROOT_DIR), "card": card,
+                    "git_commit": _git_commit(),
                     "checkpoint": checkpoint, "concurrent_runs": concurrent,
                     "max_iterations": args.max_iterations, "overrides": args.overrides}
             with open(os.path.join(out, "meta.json"), "w") as f:
                 json.dump(meta, f, indent=1)
             evaluated[(task, seed)] = run_dir
     return evaluated
+
+
+def _git_commit() -> str | None:
+    """HEAD of the checkout that ran the experiment (None outside a git checkout)."""
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=GRASP_GYM_ROOT_DIR, capture_output=True, text=True)
+    except OSError:
+        return None
+    return out.stdout.strip() or None if out.returncode == 0 else None
 
 
 def measure_energy(args, run_dirs: dict) -> None:

@@ -46,8 +46,10 @@ def test_report_draws_figures_and_table(tmp_path):
         (folder / "meta.json").write_text(json.dumps({"task": task, "seed": 1, "card": "TEST CARD"}))
         (folder / "eval.json").write_text(json.dumps({"episodes": 1000, "grasp_rate": rate, "grasp_ci": [rate - 0.02,
                                                       rate + 0.02], "lift_rate": 0.0}))
+    (tmp_path / "notes.md").write_text("These runs are made up for the test.\n")
     readme = write_report(str(tmp_path))
     text = open(readme).read()
+    assert "These runs are made up for the test." in text  # notes.md is carried into the page
     assert "| SNN + CRL | ≈ 80 % | 91.2 % (89.2–93.2)" in text
     assert "| ANN + CRL | ≈ 50 % | 40.0 %" in text and "TEST CARD" in text
     assert "| 0.1 min | TEST CARD |" in text  # three iterations of 1.5 s

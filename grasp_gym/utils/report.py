@@ -124,12 +124,15 @@ def _fmt_time(row) -> str:
     return "—" if row is None else f"{row['wall_s']:.0f} s"
 
 
-def readme_text(runs: dict, energy_md: str | None = None) -> str:
-    """results/README.md: paper vs ours, time to thresholds, provenance of every number."""
+def readme_text(runs: dict, energy_md: str | None = None, notes_md: str | None = None) -> str:
+    """results/README.md: paper vs ours, time to thresholds, provenance of every number (notes.md, if any, first)."""
     lines = ["# Results: the paper's 2×2 experiment on our stack", "",
              "Every number here is read from `runs/*/` beside this page (written by `scripts/experiment.py`; each run's "
              "`train_cfg.yaml`, `env_cfg.yaml` and `meta.json` hold its settings); regenerate this page with "
-             "`python scripts/experiment.py report --results_dir <this folder>`.", "",
+             "`python scripts/experiment.py report --results_dir <this folder>`.", ""]
+    if notes_md:
+        lines += [notes_md.strip(), ""]
+    lines += [
              "| config | paper | ours: grasp success (95 % CI) | lift success | episodes | seeds | env steps | "
              "training wall-clock | card |",
              "|---|---|---|---|---|---|---|---|---|"]
@@ -194,7 +197,9 @@ def write_report(results_dir: str) -> str:
     plot_components(snn[0], os.path.join(results_dir, "reward_components.png"))
     energy_path = os.path.join(results_dir, "energy.md")
     energy = open(energy_path).read() if os.path.isfile(energy_path) else None
+    notes_path = os.path.join(results_dir, "notes.md")  # hand-written context, kept when the page is redrawn
+    notes = open(notes_path).read() if os.path.isfile(notes_path) else None
     path = os.path.join(results_dir, "README.md")
     with open(path, "w") as f:
-        f.write(readme_text(runs, energy))
+        f.write(readme_text(runs, energy, notes))
     return path
