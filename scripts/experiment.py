@@ -71,6 +71,10 @@ def _train_command(args, task, seed, run_name):
     return cmd
 
 
+def _default_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def train_all(args, stamp):
     """Launch the training runs, at most args.parallel at once; Ctrl-C each after max_seconds."""
     jobs = [(task, seed) for seed in args.seeds for task in args.tasks]
@@ -80,7 +84,10 @@ def train_all(args, stamp):
             task, seed = jobs.pop(0)
             run_name = f"exp{stamp}_seed{seed}"
             log = open(os.path.join(args.results_dir, f"train_{task}_seed{seed}.log"), "w")
-            proc = subprocess.Popen(_train_command(args, task, seed, run_name), stdout=log, stderr=subprocess.STDOUT)
+            # SIGINT at the default even where this script runs in the background (a shell hands it down ignored):
+            # max_seconds stops a run with it
+            proc = subprocess.Popen(_train_command(args, task, seed, run_name), stdout=log, stderr=subprocess.STDOUT,
+                                    preexec_fn=_default_sigint)
             running.append((proc, task, seed, run_name, time.time(), log))
             print(f"[experiment] started {task} seed {seed}")
         for item in list(running):

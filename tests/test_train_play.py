@@ -123,8 +123,9 @@ def test_ctrl_c_saves_a_checkpoint(tmp_path):
     env = dict(os.environ, GRASP_GYM_LOG_DIR=str(tmp_path), PYTHONUNBUFFERED="1")
     cmd = [sys.executable, os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "train.py"), "--sim_device", "cpu",
            "--task", TASK, "--num_envs", "4", "--max_iterations", "1000", "--set", SHORT]
+    # a shell that starts the suite in the background hands SIGINT down as ignored: give the child the default
     p = subprocess.Popen(cmd, env=env, cwd=GRASP_GYM_ROOT_DIR, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                         text=True)
+                         text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         for line in p.stdout:
             if "Learning iteration 1/1000" in line:  # iteration 0 is done and saved, iteration 1 runs
