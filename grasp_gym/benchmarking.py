@@ -109,6 +109,8 @@ def measure_graph_agreement(build_env, steps: int, seed: int = 0) -> dict:
             f"{prefix}_obs_max_diff": float((x[0] - y[0]).abs().max()),
             f"{prefix}_reward_max_diff": float((x[1] - y[1]).abs().max()),
             f"{prefix}_done_mismatches": int((x[2] != y[2]).sum()),
+            # per step: where a difference starts and how it grows tells numeric drift from a replay error
+            f"{prefix}_obs_max_diff_per_step": [float(v) for v in (x[0] - y[0]).abs().flatten(1).max(dim=1).values],
         }
 
     return {"steps": steps, "recorded": graph[3], **diff(eager, again, "eager_vs_eager"),
@@ -237,6 +239,8 @@ def measure_soak(env, total_env_steps: int) -> dict:
 def markdown_report(results: dict) -> str:
     """Markdown table of a benchmark results dict (scripts/benchmark.py's JSON)."""
     lines = [f"# grasp_gym benchmark — {results['card']} ({results['date']}, task {results['task']})", ""]
+    if "argv" in results:
+        lines += [f"`python scripts/benchmark.py {' '.join(results['argv'])}`", ""]
     head = ["num_envs", "physics steps/s", "env-steps/s", "env/ceiling", "SNN fwd ms (eager/compiled)",
             "ANN fwd ms", "PPO SNN env-steps/s", "PPO ANN env-steps/s"]
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]

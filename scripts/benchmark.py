@@ -80,7 +80,8 @@ def main(argv=None) -> int:
     sections = set(args.sections.split(","))
     card = card_name(args.device)
     results = {"card": card, "device": args.device, "date": datetime.date.today().isoformat(),
-               "task": args.task, "torch": torch.__version__, "runs": []}
+               "task": args.task, "torch": torch.__version__, "sections": sorted(sections),
+               "argv": sys.argv[1:] if argv is None else list(argv), "runs": []}
     os.makedirs(args.out_dir, exist_ok=True)
     stem = os.path.join(args.out_dir, f"{card.replace(' ', '_')}_{results['date']}")
     for n in args.num_envs:
