@@ -57,7 +57,7 @@ class BaseTask(VecEnv):
         self.time_out_buf = torch.zeros(n, dtype=torch.bool, device=dev)
         self.episode_length_buf = torch.zeros(n, dtype=torch.long, device=dev)
         self.nonfinite_buf = torch.zeros(n, dtype=torch.bool, device=dev)
-        self._overflow_seen = torch.zeros(n, dtype=torch.bool, device=dev)  # sticky until the capacity check
+        self._overflow_seen = torch.zeros(n, dtype=torch.bool, device=dev)  # sticky: a reset does not hide it
         self._action_in = torch.zeros(n, self.num_actions, device=dev)  # the graph's fixed input
         self.extras: dict = {}
         self.step_extras: dict = {}  # task entries of extras, device buffers written in place by the step
@@ -229,7 +229,7 @@ class BaseTask(VecEnv):
         return ~(torch.isfinite(q).all(dim=1) & torch.isfinite(v).all(dim=1))
 
     def _check_contact_capacity(self) -> None:
-        """Raise a clear error if any world dropped contacts since its reset (one host sync per interval)."""
+        """Raise a clear error if any world has dropped contacts so far (one host sync per interval)."""
         self.sim.check_capacity(self._overflow_seen)
 
     # ------------------------------------------------------------------ rewards
