@@ -227,13 +227,12 @@ def test_the_step_keeps_carried_state_in_place(grasp_env):
         env.prev_grip_pos = env.prev_grip_pos.clone()
 
     env._on_reset = rebinding_on_reset
+    saved = env.max_episode_length
     try:
-        env.cfg.env.episode_length_s, saved = env.dt, env.cfg.env.episode_length_s  # every env resets each step
-        env.max_episode_length = 1
+        env.max_episode_length = 1  # every env times out, so the step runs the reset path
         assert env.rebound_by_step() == ["prev_grip_pos"]
     finally:
         del env._on_reset
-        env.cfg.env.episode_length_s = saved
-        env.max_episode_length = int(math.ceil(saved / env.dt))
+        env.max_episode_length = saved
         env.prev_grip_pos = grip_before
     env.reset()
