@@ -1,6 +1,7 @@
 """Measurements behind scripts/benchmark.py: warm-up excluded, median of repeats, synced clocks."""
 from __future__ import annotations
 
+import contextlib
 import glob
 import statistics
 import time
@@ -68,11 +69,8 @@ def measure_env_step(env, steps: int, repeats: int) -> dict:
     t = _time_steps(env, steps, repeats)
     out = {"env_steps_per_s": n * steps / t, "env_step_ms": 1e3 * t / steps,
            "step_graph_launches": env._step_graph.num_launches if env._step_graph is not None else 0}
-    env.capture_step_enabled = False
-    try:
+    with eager_steps(env):
         t = _time_steps(env, steps, repeats)
-    finally:
-        env.capture_step_enabled = True
     out.update(env_steps_per_s_eager=n * steps / t, env_step_ms_eager=1e3 * t / steps)
     return out
 
@@ -117,13 +115,19 @@ def measure_graph_agreement(build_env, steps: int, seed: int = 0) -> dict:
             **diff(eager, graph, "eager_vs_graph")}
 
 
-def _eager_step(env, actions) -> None:
-    """One env.step with the graph replay switched off (the same Python launches as without a recording)."""
+@contextlib.contextmanager
+def eager_steps(env):
+    """env.step with the graph replay switched off inside (the same Python launches as without a recording)."""
     env.capture_step_enabled = False
     try:
-        env.step(actions)
+        yield env
     finally:
         env.capture_step_enabled = True
+
+
+def _eager_step(env, actions) -> None:
+    with eager_steps(env):
+        env.step(actions)
 
 
 def measure_step_parts(env, steps: int) -> dict:

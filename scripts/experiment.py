@@ -14,7 +14,7 @@ import sys
 import time
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
-from grasp_gym.utils.helpers import log_root
+from grasp_gym.utils.helpers import log_root, model_iterations
 from grasp_gym.utils.report import write_report
 from grasp_gym.utils.run_logs import scalar_rows, write_csv
 
@@ -104,11 +104,6 @@ def train_all(args, stamp):
     return done, min(args.parallel, len(args.tasks) * len(args.seeds))
 
 
-def _checkpoints(run_dir):
-    """model_<iteration>.pt files of a run, oldest first."""
-    return sorted(glob.glob(os.path.join(run_dir, "model_*.pt")), key=lambda p: int(p.rsplit("_", 1)[1][:-3]))
-
-
 def collect(args, task, seed, run_name):
     """Copy one run's CSV, configs and final checkpoint into results/runs/<task>_seed<seed>/.
 
@@ -117,7 +112,7 @@ def collect(args, task, seed, run_name):
     if not matches:
         raise FileNotFoundError(f"no run folder for {task} {run_name} under {log_root()}")
     run_dir = matches[-1]
-    models = _checkpoints(run_dir)
+    models = model_iterations(run_dir)
     if not models:
         raise FileNotFoundError(f"{run_dir} has no checkpoint")
     out = os.path.join(args.results_dir, "runs", f"{task}_seed{seed}")
@@ -131,8 +126,9 @@ def collect(args, task, seed, run_name):
     write_csv(scalar_rows(run_dir, num_envs, steps_per_env), os.path.join(out, "scalars.csv"))
     for name in ("env_cfg.yaml", "train_cfg.yaml"):
         shutil.copy(os.path.join(run_dir, name), out)
-    shutil.copy(models[-1], os.path.join(out, "model_final.pt"))
-    return run_dir, out, os.path.basename(models[-1])
+    last = models[max(models)]  # the highest iteration's file name
+    shutil.copy(os.path.join(run_dir, last), os.path.join(out, "model_final.pt"))
+    return run_dir, out, last
 
 
 def evaluate_all(args, collected: dict, concurrent: int) -> dict:
@@ -173,7 +169,9 @@ def _git_commit() -> str | None:
         out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=GRASP_GYM_ROOT_DIR, capture_output=True, text=True)
     except OSError:
         return None
-    return out.stdout.strip() or None if out.returncode == 0 else None
+    if out.returncode != 0:
+        return None
+    return out.stdout.strip() or None
 
 
 def measure_energy(args, run_dirs: dict) -> None:

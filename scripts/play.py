@@ -58,10 +58,10 @@ def evaluate_curve(env, runner, final_path: str, args, progress: bool) -> list:
     Success vs training progress of the deterministic policy; the final checkpoint is evaluated by play() after
     this and appended. The runner is left holding the final checkpoint."""
     from grasp_gym.utils.evaluation import evaluate_policy
-    from grasp_gym.utils.helpers import _model_iterations
+    from grasp_gym.utils.helpers import model_iterations
 
     run_dir = os.path.dirname(final_path)
-    models = _model_iterations(run_dir)
+    models = model_iterations(run_dir)
     final_it = next(it for it, name in models.items() if name == os.path.basename(final_path))
     curve = []
     for it in sorted(i for i in models if i < final_it):

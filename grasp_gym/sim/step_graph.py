@@ -14,7 +14,7 @@ import torch
 
 
 class StepGraph:
-    """Record with ``with graph.recording(sim): step_fn()``, then ``graph.replay()`` once per step."""
+    """Record once with ``graph.record(sim, step_fn)``, then ``graph.replay()`` once per step."""
 
     def __init__(self) -> None:
         self._launches: list[Callable[[], None]] = []

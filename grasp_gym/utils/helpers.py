@@ -334,7 +334,7 @@ def update_cfg_from_args(env_cfg, train_cfg, args):
 
 
 # ----------------------------------------------------------------------------------------------- checkpoints
-def _model_iterations(run_dir: str) -> dict[int, str]:
+def model_iterations(run_dir: str) -> dict[int, str]:
     """Map iteration -> file name of the model_<it>.pt files in run_dir."""
     found = {}
     for name in os.listdir(run_dir):
@@ -352,7 +352,7 @@ def get_load_path(root: str, load_run: int | str = -1, checkpoint: int = -1) -> 
         if not runs:
             raise FileNotFoundError(f"no runs in {root}")
         # a run that crashed before its first save has no model: take the latest one that has
-        with_models = [d for d in runs if _model_iterations(os.path.join(root, d))]
+        with_models = [d for d in runs if model_iterations(os.path.join(root, d))]
         if not with_models:
             raise FileNotFoundError(f"no model_*.pt in any of the {len(runs)} runs in {root}")
         run_dir = os.path.join(root, with_models[-1])
@@ -362,7 +362,7 @@ def get_load_path(root: str, load_run: int | str = -1, checkpoint: int = -1) -> 
             available = sorted(os.listdir(root)) if os.path.isdir(root) else []
             raise FileNotFoundError(f"run {load_run!r} not found: no folder {run_dir} "
                                     f"(runs in {root}: {', '.join(available) or 'none'})")
-    models = _model_iterations(run_dir)
+    models = model_iterations(run_dir)
     if not models:
         raise FileNotFoundError(f"no model_*.pt in {run_dir}")
     it = max(models) if int(checkpoint) == -1 else int(checkpoint)

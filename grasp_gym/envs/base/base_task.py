@@ -90,7 +90,7 @@ class BaseTask(VecEnv):
     # ------------------------------------------------------------------ rsl-rl VecEnv
     def get_observations(self) -> TensorDict:
         """Current observation groups ("policy", "critic") as a TensorDict (a copy once the step is a graph)."""
-        return self.obs_buf.clone() if self._step_graph is not None else self.obs_buf
+        return self._observations_out()
 
     @torch.inference_mode()
     def step(self, actions: torch.Tensor):
@@ -109,8 +109,12 @@ class BaseTask(VecEnv):
             self._device_step()
             self._eager_steps += 1
         self._host_post_step()
-        obs = self.obs_buf.clone() if self._step_graph is not None else self.obs_buf  # replays overwrite obs_buf
-        return obs, self.rew_buf, self.reset_buf.long(), self.extras
+        return self._observations_out(), self.rew_buf, self.reset_buf.long(), self.extras
+
+    def _observations_out(self) -> TensorDict:
+        # once the step is a graph, replays overwrite obs_buf in place, while rsl-rl keeps the observations it
+        # acted on until process_env_step: hand out a copy
+        return self.obs_buf.clone() if self._step_graph is not None else self.obs_buf
 
     @torch.inference_mode()
     def reset(self) -> TensorDict:

@@ -39,7 +39,7 @@ def rebound_since(env, snap: dict) -> dict:
 def restore(env, snap: dict) -> None:
     """Put every binding back as it was at snap (drops bindings to never-written capture outputs)."""
     for owner in reversed(list(snap)):  # parts first: the env's own dict holds the part objects
-        obj = _owner(env, owner) if owner else env
+        obj = _owner(env, owner)
         obj.__dict__.clear()
         obj.__dict__.update(snap[owner])
 
