@@ -204,6 +204,41 @@ def measure_training(env, task: str, iterations: int, log_root: str, device: str
     return out
 
 
+def measure_update(env, task: str, device: str, repeats: int = 5) -> dict:
+    """PPO's update alone (5 epochs x mini-batches over one rollout): median wall ms, the GPU's kernel time of one
+    update (torch profiler; CUDA only), and the same with half as many (twice as large) mini-batches."""
+    from grasp_gym.utils.helpers import get_args
+    from grasp_gym.utils.task_registry import task_registry
+
+    args = get_args(argv=["--task", task, "--sim_device", device, "--rl_device", device])
+    out = {}
+    for key, halve in (("update_ms", False), ("update_ms_half_mini_batches", True)):
+        _, train_cfg = task_registry.get_cfgs(task)
+        if halve:
+            train_cfg.algorithm.num_mini_batches = max(train_cfg.algorithm.num_mini_batches // 2, 1)
+        runner, _ = task_registry.make_alg_runner(env, name=task, args=args, train_cfg=train_cfg, log_root=None)
+        runner.learn(num_learning_iterations=3)  # compile, warm up, and leave one rollout in the storage
+        times = []
+        for _ in range(repeats):  # update() only resets the storage's write index: the same rollout every time
+            _sync(device)
+            start = time.perf_counter()
+            runner.alg.update()
+            _sync(device)
+            times.append((time.perf_counter() - start) * 1e3)
+        out[key] = statistics.median(times)
+        if not halve and torch.device(device).type == "cuda":
+            from torch.profiler import ProfilerActivity, profile
+
+            with profile(activities=[ProfilerActivity.CUDA]) as prof:
+                runner.alg.update()
+                _sync(device)
+            # kernels only, as the profiler's own total: CPU-side op rows repeat their kernels' time
+            kernels = [e for e in prof.key_averages()
+                       if e.device_type == torch.autograd.DeviceType.CUDA and not e.is_user_annotation]
+            out["update_gpu_ms"] = sum(e.self_device_time_total for e in kernels) / 1e3
+    return out
+
+
 def measure_soak(env, total_env_steps: int) -> dict:
     """Random actions at the clip limits with random gripper pauses: non-finite resets, overflows, NaN obs."""
     n, a, dev = env.num_envs, env.num_actions, env.device
@@ -279,6 +314,11 @@ def markdown_report(results: dict) -> str:
         if "step_parts_ms" in r:
             parts = ", ".join(f"{k} {v:.3f}" for k, v in r["step_parts_ms"].items())
             lines.append(f"- {r['num_envs']} envs, ms of each part of env.step run alone: {parts}")
+        if "update" in r:
+            u = r["update"]
+            gpu = f" ({u['update_gpu_ms']:.1f} ms of it GPU kernels)" if "update_gpu_ms" in u else ""
+            lines.append(f"- {r['num_envs']} envs, SNN PPO update alone {u['update_ms']:.1f} ms{gpu}; with half as "
+                         f"many mini-batches {u['update_ms_half_mini_batches']:.1f} ms")
         if "soak" in r:
             s = r["soak"]
             lines.append(f"- soak at {r['num_envs']} envs: {s['env_steps']:,} env steps in {s['seconds']:.1f} s — "

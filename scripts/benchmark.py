@@ -25,6 +25,7 @@ from grasp_gym.benchmarking import (
     measure_soak,
     measure_step_parts,
     measure_training,
+    measure_update,
 )
 from grasp_gym.modules.spiking import benchmark_forward
 from grasp_gym.utils.task_registry import task_registry
@@ -41,7 +42,7 @@ def parse_args(argv=None):
     p.add_argument("--train_iterations", type=int, default=None, help="PPO iterations timed per model")
     p.add_argument("--soak", type=int, default=None, help="env steps of the soak test (0 = skip)")
     p.add_argument("--graph_steps", type=int, default=None, help="steps of the recorded-vs-eager check")
-    p.add_argument("--sections", default="physics,env,graph,parts,inference,train,soak")
+    p.add_argument("--sections", default="physics,env,graph,parts,inference,train,update,soak")
     p.add_argument("--out_dir", default=os.path.join(GRASP_GYM_ROOT_DIR, "benchmarks"))
     args = p.parse_args(argv)
     cuda = args.device.startswith("cuda")
@@ -54,7 +55,7 @@ def parse_args(argv=None):
     args.train_iterations = args.train_iterations or (10 if cuda else 2)
     args.graph_steps = args.graph_steps or (100 if cuda else 5)
     args.soak = (10_000_000 if cuda else 2_000) if args.soak is None else args.soak
-    unknown = set(args.sections.split(",")) - {"physics", "env", "graph", "parts", "inference", "train", "soak"}
+    unknown = set(args.sections.split(",")) - {"physics", "env", "graph", "parts", "inference", "train", "update", "soak"}
     if unknown:
         p.error(f"unknown --sections {sorted(unknown)}")
     return args
@@ -122,6 +123,9 @@ def main(argv=None) -> int:
                 with tempfile.TemporaryDirectory() as tmp:
                     row[f"train_{kind}"] = measure_training(env, task, args.train_iterations, tmp, args.device)
                 _save(stem, results)
+        if "update" in sections:
+            row["update"] = measure_update(env, args.task, args.device)
+            _save(stem, results)
         if "soak" in sections and args.soak > 0 and n == args.num_envs[0]:
             row["soak"] = measure_soak(env, args.soak)
             _save(stem, results)
