@@ -11,6 +11,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
@@ -61,9 +62,10 @@ def _experiment_name(task):
     return task_registry.get_cfgs(task)[1].runner.experiment_name
 
 
-def _train_command(args, task, seed, run_name):
+def _train_command(args, task, seed, run_name, max_iterations=None):
+    iterations = args.max_iterations if max_iterations is None else max_iterations
     cmd = [sys.executable, os.path.join(SCRIPTS, "train.py"), f"--task={task}", f"--seed={seed}",
-           f"--run_name={run_name}", f"--max_iterations={args.max_iterations}", "--headless"]
+           f"--run_name={run_name}", f"--max_iterations={iterations}", "--headless"]
     if args.num_envs:
         cmd.append(f"--num_envs={args.num_envs}")
     for item in args.overrides:
@@ -73,6 +75,23 @@ def _train_command(args, task, seed, run_name):
 
 def _default_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def warm_up(args) -> None:
+    """Train the first task for one iteration into a throwaway log folder before the measured runs.
+
+    Warp compiles the scene's kernels on first use (minutes on a fresh GPU machine) and caches them on disk; done
+    here once, that time is not spent inside every run's --max_seconds (on 2026-12-13 it was, and the SNN runs,
+    slower to start, reached fewer iterations than the ANN runs beside them)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = _train_command(args, args.tasks[0], args.seeds[0], "warmup", max_iterations=1)
+        start = time.time()
+        done = subprocess.run(cmd, env={**os.environ, "GRASP_GYM_LOG_DIR": tmp}, stdout=subprocess.DEVNULL,
+                              stderr=subprocess.PIPE, text=True)
+    if done.returncode != 0:
+        tail = done.stderr.strip().splitlines()[-1:] or ["(no output)"]
+        raise RuntimeError(f"warm-up training of {args.tasks[0]} exited {done.returncode}: {tail[0]}")
+    print(f"[experiment] warm-up (kernel compilation) took {time.time() - start:.0f} s")
 
 
 def train_all(args, stamp):
@@ -191,6 +210,11 @@ def main(argv=None) -> int:
     os.makedirs(args.results_dir, exist_ok=True)
     if args.mode == "run":
         stamp = time.strftime("%m%d%H%M")
+        try:
+            warm_up(args)
+        except RuntimeError as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 1
         done, concurrent = train_all(args, stamp)
         collected = {}
         for task, seed, run_name, code, _ in done:
