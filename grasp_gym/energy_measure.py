@@ -24,7 +24,7 @@ def _load_policy(task: str, load_run, checkpoint: int, num_envs: int, device: st
     env = task_registry.get_task_class(task)(cfg=env_cfg, sim_device=device)
     args = get_args(argv=["--task", task, "--sim_device", device, "--rl_device", device])
     runner, _ = task_registry.make_alg_runner(env, task, args=args, train_cfg=train_cfg, log_root=None)
-    runner.load(path)
+    runner.load(path, map_location=device)  # a checkpoint trained on a GPU, measured on the CPU
     actor = runner.alg.get_policy()
     if isinstance(actor, SpikingModel) != want_snn:
         kind = "a spiking (SNN)" if want_snn else "an ANN (MLPModel)"
@@ -61,9 +61,12 @@ def energy_rows(snn_rates: dict, ann_rates: dict, sizes: tuple, t_snn: int, batc
 
 
 def _shown(path: str) -> str:
-    """A checkpoint path as written in reports: relative to the repository when inside it."""
+    """A checkpoint path as written in reports: relative to the repository when inside it, else
+    <experiment>/<run>/<file> (a log root like /tmp/logs means nothing to a reader of the committed report)."""
     rel = os.path.relpath(path, GRASP_GYM_ROOT_DIR)
-    return path if rel.startswith("..") else rel
+    if not rel.startswith(".."):
+        return rel
+    return "/".join(os.path.normpath(path).split(os.sep)[-3:])
 
 
 def measure_trained_pair(args) -> tuple[dict, str]:

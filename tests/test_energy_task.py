@@ -43,6 +43,8 @@ def test_energy_of_trained_policies(trained_pair):
     e_snn, e_ann = (r["total_mj"] for r in out["paper"]["rows"])
     assert out["paper"]["saving"] == pytest.approx(1.0 - e_snn / e_ann)
     assert os.path.isfile(os.path.join(trained_pair, "franka_grasp_snn", run, "energy.md"))
+    # a log root outside the repository is left out of the report: <experiment>/<run>/<checkpoint>
+    assert out["snn_checkpoint"].startswith(f"franka_grasp_snn/{run}/model_") and out["snn_checkpoint"].endswith(".pt")
 
 
 def test_wrong_model_kind_is_refused(trained_pair):
