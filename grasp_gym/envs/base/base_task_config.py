@@ -100,7 +100,8 @@ class BaseTaskCfgPPO(BaseConfig):
         class distribution_cfg:
             class_name = "GaussianDistribution"
             # tuned: 1.0 (rsl-rl's default) with actions clipped at +-1 is mostly noise for a 5 cm cube; on the H200
-            # SNN+CRL grasped 0.1 % with 1.0 and 81.3 % with 0.5 at ~21 M env steps (results/README.md)
+            # SNN+CRL grasped 0.1 % with 1.0 and 81.3 % with 0.5 at ~21 M env steps (before the grip_vel fix;
+            # results/h200_2026-12-13_gripvel_bug/)
             init_std = 0.5
             std_type = "scalar"
 
