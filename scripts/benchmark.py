@@ -31,6 +31,9 @@ from grasp_gym.modules.spiking import benchmark_forward
 from grasp_gym.utils.task_registry import task_registry
 
 
+SECTIONS = ("physics", "env", "graph", "parts", "inference", "train", "update", "soak")
+
+
 def parse_args(argv=None):
     """Command-line flags of the benchmark."""
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -42,7 +45,7 @@ def parse_args(argv=None):
     p.add_argument("--train_iterations", type=int, default=None, help="PPO iterations timed per model")
     p.add_argument("--soak", type=int, default=None, help="env steps of the soak test (0 = skip)")
     p.add_argument("--graph_steps", type=int, default=None, help="steps of the recorded-vs-eager check")
-    p.add_argument("--sections", default="physics,env,graph,parts,inference,train,update,soak")
+    p.add_argument("--sections", default=",".join(SECTIONS))
     p.add_argument("--out_dir", default=os.path.join(GRASP_GYM_ROOT_DIR, "benchmarks"))
     args = p.parse_args(argv)
     cuda = args.device.startswith("cuda")
@@ -55,7 +58,7 @@ def parse_args(argv=None):
     args.train_iterations = args.train_iterations or (10 if cuda else 2)
     args.graph_steps = args.graph_steps or (100 if cuda else 5)
     args.soak = (10_000_000 if cuda else 2_000) if args.soak is None else args.soak
-    unknown = set(args.sections.split(",")) - {"physics", "env", "graph", "parts", "inference", "train", "update", "soak"}
+    unknown = set(args.sections.split(",")) - set(SECTIONS)
     if unknown:
         p.error(f"unknown --sections {sorted(unknown)}")
     return args
