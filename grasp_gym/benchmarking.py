@@ -175,18 +175,24 @@ def _read_scalars(log_dir: str, tag: str) -> list:
     return [e.value for e in acc.Scalars(tag)] if tag in acc.Tags()["scalars"] else []
 
 
-def measure_training(env, task: str, iterations: int, log_root: str, device: str) -> dict:
-    """OnPolicyRunner.learn for `iterations`: env-steps/s with collection/update split (from its own logs)."""
+def _make_runner(env, task: str, device: str, log_root, edit_cfg=None):
+    """The task's rsl-rl runner on env (its train config, optionally changed by edit_cfg(train_cfg) first)."""
     from grasp_gym.utils.helpers import get_args
     from grasp_gym.utils.task_registry import task_registry
 
     args = get_args(argv=["--task", task, "--sim_device", device, "--rl_device", device])
     _, train_cfg = task_registry.get_cfgs(task)
+    if edit_cfg is not None:
+        edit_cfg(train_cfg)
+    return task_registry.make_alg_runner(env, name=task, args=args, train_cfg=train_cfg, log_root=log_root)
+
+
+def measure_training(env, task: str, iterations: int, log_root: str, device: str) -> dict:
+    """OnPolicyRunner.learn for `iterations`: env-steps/s with collection/update split (from its own logs)."""
     if torch.device(device).type == "cuda":
         torch.cuda.reset_peak_memory_stats(device)
     env.reset()
-    runner, train_cfg = task_registry.make_alg_runner(env, name=task, args=args, train_cfg=train_cfg,
-                                                      log_root=log_root)
+    runner, train_cfg = _make_runner(env, task, device, log_root)
     runner.learn(num_learning_iterations=iterations)
     runner.logger.writer.flush()
     log_dir = runner.logger.log_dir
@@ -207,16 +213,12 @@ def measure_training(env, task: str, iterations: int, log_root: str, device: str
 def measure_update(env, task: str, device: str, repeats: int = 5) -> dict:
     """PPO's update alone (5 epochs x mini-batches over one rollout): median wall ms, the GPU's kernel time of one
     update (torch profiler; CUDA only), and the same with half as many (twice as large) mini-batches."""
-    from grasp_gym.utils.helpers import get_args
-    from grasp_gym.utils.task_registry import task_registry
+    def halve_mini_batches(cfg):
+        cfg.algorithm.num_mini_batches = max(cfg.algorithm.num_mini_batches // 2, 1)
 
-    args = get_args(argv=["--task", task, "--sim_device", device, "--rl_device", device])
     out = {}
-    for key, halve in (("update_ms", False), ("update_ms_half_mini_batches", True)):
-        _, train_cfg = task_registry.get_cfgs(task)
-        if halve:
-            train_cfg.algorithm.num_mini_batches = max(train_cfg.algorithm.num_mini_batches // 2, 1)
-        runner, _ = task_registry.make_alg_runner(env, name=task, args=args, train_cfg=train_cfg, log_root=None)
+    for key, edit in (("update_ms", None), ("update_ms_half_mini_batches", halve_mini_batches)):
+        runner, _ = _make_runner(env, task, device, None, edit)
         runner.learn(num_learning_iterations=3)  # compile, warm up, and leave one rollout in the storage
         times = []
         for _ in range(repeats):  # update() only resets the storage's write index: the same rollout every time
@@ -226,7 +228,7 @@ def measure_update(env, task: str, device: str, repeats: int = 5) -> dict:
             _sync(device)
             times.append((time.perf_counter() - start) * 1e3)
         out[key] = statistics.median(times)
-        if not halve and torch.device(device).type == "cuda":
+        if edit is None and torch.device(device).type == "cuda":
             from torch.profiler import ProfilerActivity, profile
 
             with profile(activities=[ProfilerActivity.CUDA]) as prof:

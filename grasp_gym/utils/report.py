@@ -167,8 +167,7 @@ def readme_text(runs: dict, energy_md: str | None = None, notes_md: str | None =
     for task, task_runs in sorted(runs.items()):
         for run in task_runs:
             if run.get("curve"):
-                cells = [_fmt_time(next((p for p in run["curve"] if (p["Eval/grasp"] or 0) >= t), None))
-                         for t in THRESHOLDS]
+                cells = [_fmt_time(first_reaching(run["curve"], "Eval/grasp", t, window=1)) for t in THRESHOLDS]
                 name = run["name"]
             else:
                 cells = [_fmt_time(first_reaching(run["rows"], "Success/grasp", t)) for t in THRESHOLDS]
