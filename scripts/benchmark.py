@@ -2,7 +2,8 @@
 
 python scripts/benchmark.py                      # CUDA if present: 8192 and 32768 envs
 python scripts/benchmark.py --device cpu         # 8, 64, 256 envs on the CPU
-Writes benchmarks/<card>_<date>.json and .md (the card from torch.cuda.get_device_name() or "cpu").
+Writes benchmarks/<card>_<date>.json and .md (the card from torch.cuda.get_device_name() or "cpu"); a second run
+of the same card and day writes <card>_<date>_2.json|md instead of overwriting the first.
 """
 import argparse
 import datetime
@@ -87,7 +88,7 @@ def main(argv=None) -> int:
                "task": args.task, "torch": torch.__version__, "sections": sorted(sections),
                "argv": sys.argv[1:] if argv is None else list(argv), "runs": []}
     os.makedirs(args.out_dir, exist_ok=True)
-    stem = os.path.join(args.out_dir, f"{card.replace(' ', '_')}_{results['date']}")
+    stem = _free_stem(os.path.join(args.out_dir, f"{card.replace(' ', '_')}_{results['date']}"))
     for n in args.num_envs:
         row = {"num_envs": n}
         results["runs"].append(row)  # filled section by section and saved after each: a killed run keeps them
@@ -140,6 +141,15 @@ def main(argv=None) -> int:
     print(markdown_report(results))
     print(f"wrote {stem}.json and {stem}.md")
     return 0
+
+
+def _free_stem(stem: str) -> str:
+    """<stem>, or <stem>_2, _3, ... when a run of the same card and day already wrote its files (never overwritten)."""
+    candidate, n = stem, 1
+    while os.path.exists(candidate + ".json") or os.path.exists(candidate + ".md"):
+        n += 1
+        candidate = f"{stem}_{n}"
+    return candidate
 
 
 def _save(stem: str, results: dict) -> None:

@@ -1,4 +1,5 @@
 """scripts/benchmark.py in CI size on the CPU: it runs every section and writes a valid JSON + Markdown (no timing asserted)."""
+import datetime
 import json
 import os
 import subprocess
@@ -8,14 +9,17 @@ from grasp_gym import GRASP_GYM_ROOT_DIR
 
 
 def test_cpu_benchmark_writes_json_and_markdown(tmp_path):
+    earlier = tmp_path / f"cpu_{datetime.date.today().isoformat()}.json"  # a run of the same day: kept as it is
+    earlier.write_text("{}")
     cmd = [sys.executable, os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "benchmark.py"), "--device", "cpu",
            "--num_envs", "4", "--steps", "2", "--repeats", "1", "--train_iterations", "3", "--soak", "16",
            "--out_dir", str(tmp_path)]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=dict(os.environ,
                        GRASP_GYM_LOG_DIR=str(tmp_path / "logs")))
     assert p.returncode == 0, p.stderr[-3000:]
-    (json_name,) = [f for f in os.listdir(tmp_path) if f.endswith(".json")]
-    assert json_name.startswith("cpu_")
+    assert earlier.read_text() == "{}"
+    (json_name,) = [f for f in os.listdir(tmp_path) if f.endswith(".json") and f != earlier.name]
+    assert json_name == earlier.name.replace(".json", "_2.json")
     with open(tmp_path / json_name) as f:
         result = json.load(f)
     (row,) = result["runs"]
