@@ -2,9 +2,11 @@
 from __future__ import annotations
 
 import contextlib
+import copy
 import glob
 import statistics
 import time
+from itertools import chain
 
 import mujoco_warp as mjw
 import torch
@@ -216,8 +218,13 @@ def measure_update(env, task: str, device: str, repeats: int = 5) -> dict:
     def halve_mini_batches(cfg):
         cfg.algorithm.num_mini_batches = max(cfg.algorithm.num_mini_batches // 2, 1)
 
+    def graphed(cfg):
+        cfg.algorithm.class_name = "grasp_gym.algorithms.graphed_ppo:GraphedPPO"
+
     out = {}
-    for key, edit in (("update_ms", None), ("update_ms_half_mini_batches", halve_mini_batches)):
+    variants = (("update_ms", None), ("update_ms_half_mini_batches", halve_mini_batches),
+                ("update_ms_graphed", graphed))
+    for key, edit in variants:
         runner, _ = _make_runner(env, task, device, None, edit)
         runner.learn(num_learning_iterations=3)  # compile, warm up, and leave one rollout in the storage
         times = []
@@ -238,7 +245,35 @@ def measure_update(env, task: str, device: str, repeats: int = 5) -> dict:
             kernels = [e for e in prof.key_averages()
                        if e.device_type == torch.autograd.DeviceType.CUDA and not e.is_user_annotation]
             out["update_gpu_ms"] = sum(e.self_device_time_total for e in kernels) / 1e3
+        if edit is graphed:
+            out["graphed_vs_eager"] = _graphed_vs_eager(runner.alg)
     return out
+
+
+def _graphed_vs_eager(alg) -> dict:
+    """One GraphedPPO update replayed as CUDA graphs (on CUDA) and the same update from the same state launched
+    eagerly: the largest parameter and loss differences (GPU atomics make them small, not zero), next to the
+    largest parameter change of the update itself for scale."""
+    saved, recorded = copy.deepcopy(alg.save()), alg.cuda_graph
+    runs = []
+    for use_graph in (recorded, False):
+        alg.load(copy.deepcopy(saved), None, strict=True)
+        before = _flat_parameters(alg)
+        alg.cuda_graph = use_graph
+        torch.manual_seed(0)
+        losses = alg.update()
+        runs.append((losses, before, _flat_parameters(alg)))
+    alg.cuda_graph = recorded
+    (graph_losses, _, graph_params), (eager_losses, before, eager_params) = runs
+    return {"recorded": recorded,
+            "max_param_diff": float((graph_params - eager_params).abs().max()),
+            "max_param_change": float((eager_params - before).abs().max()),
+            "max_loss_rel_diff": max(abs(graph_losses[k] - eager_losses[k]) / max(abs(eager_losses[k]), 1e-12)
+                                     for k in eager_losses)}
+
+
+def _flat_parameters(alg) -> torch.Tensor:
+    return torch.cat([p.detach().flatten() for p in chain(alg.actor.parameters(), alg.critic.parameters())])
 
 
 def measure_soak(env, total_env_steps: int) -> dict:
@@ -321,6 +356,12 @@ def markdown_report(results: dict) -> str:
             gpu = f" ({u['update_gpu_ms']:.1f} ms of it GPU kernels)" if "update_gpu_ms" in u else ""
             lines.append(f"- {r['num_envs']} envs, SNN PPO update alone {u['update_ms']:.1f} ms{gpu}; with half as "
                          f"many mini-batches {u['update_ms_half_mini_batches']:.1f} ms")
+            if "update_ms_graphed" in u:
+                g = u["graphed_vs_eager"]
+                lines.append(f"- {r['num_envs']} envs, GraphedPPO update {u['update_ms_graphed']:.1f} ms (mini-batch "
+                             f"step recorded: {g['recorded']}); recorded vs eager from one state: max |param diff| "
+                             f"{g['max_param_diff']:.2e} (the update's own largest change {g['max_param_change']:.2e}), "
+                             f"max relative loss diff {g['max_loss_rel_diff']:.2e}")
         if "soak" in r:
             s = r["soak"]
             lines.append(f"- soak at {r['num_envs']} envs: {s['env_steps']:,} env steps in {s['seconds']:.1f} s — "

@@ -34,6 +34,9 @@ def test_cpu_benchmark_writes_json_and_markdown(tmp_path):
     assert row["train_snn"]["iterations_timed"] == 1 and row["train_ann"]["env_steps_per_s"] > 0
     assert row["update"]["update_ms"] > 0 and row["update"]["update_ms_half_mini_batches"] > 0
     assert "update_gpu_ms" not in row["update"]  # the kernel time is only read on CUDA
+    assert row["update"]["update_ms_graphed"] > 0
+    g = row["update"]["graphed_vs_eager"]  # on the CPU both runs are eager: bit-for-bit the same update
+    assert g["recorded"] is False and g["max_param_diff"] == 0.0 and g["max_param_change"] > 0
     assert row["soak"] == {**row["soak"], "nonfinite_worlds_reset": 0, "nan_observations": 0}
     assert os.path.isfile(tmp_path / json_name.replace(".json", ".md"))
 

@@ -1,0 +1,1 @@
+"""PPO variants built on rsl-rl-lib 5."""

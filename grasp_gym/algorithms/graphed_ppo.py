@@ -1,0 +1,209 @@
+"""GraphedPPO: rsl-rl-lib 5's PPO with a sync-free mini-batch step that runs as one CUDA graph on the GPU.
+
+rsl-rl's update is host-bound at 8192 envs (docs/performance.md: 229 ms wall for 60 ms of kernels on an H100) because
+each mini-batch synchronizes four to six times (the adaptive-KL comparisons, the `.item()` of the logged losses) and
+launches a few hundred small kernels. Here the same arithmetic is written without a host read:
+
+- the learning rate is a device tensor that Adam reads (capturable Adam on CUDA) and the adaptive-KL rule updates
+  with `torch.where`;
+- the logged losses are summed on the device and read once per update, with the learning rate;
+- each mini-batch is gathered into static buffers (`index_select(..., out=...)`), so on CUDA the whole step
+  (actor and critic forward, loss, backward, gradient clipping, Adam) is recorded once as a CUDA graph and replayed.
+
+On the CPU the step runs eagerly (the same function), which is what the tests compare against rsl-rl's PPO.update.
+Features outside that step (recurrent models, RND, symmetry, multi-GPU, mixed precision, per-mini-batch advantage
+normalization) fall back to rsl-rl's own update, unchanged.
+"""
+
+from __future__ import annotations
+
+from itertools import chain
+
+import torch
+import torch.nn as nn
+from tensordict import TensorDict
+
+from rsl_rl.algorithms import PPO
+from rsl_rl.modules import EmpiricalNormalization
+
+# Bounds and factors of rsl-rl's adaptive schedule (rsl_rl/algorithms/ppo.py, rsl-rl-lib 5.5)
+_LR_MIN, _LR_MAX, _LR_FACTOR = 1e-5, 1e-2, 1.5
+
+
+class GraphedPPO(PPO):
+    """PPO whose update makes one host read per call; on CUDA each mini-batch step is a replayed CUDA graph."""
+
+    def __init__(self, actor, critic, storage, optimizer: str = "adam", cuda_graph: bool = True, **kwargs) -> None:
+        """rsl-rl's PPO arguments, plus cuda_graph (False: the same sync-free step, launched eagerly)."""
+        if optimizer != "adam":
+            raise ValueError(f"GraphedPPO steps a capturable Adam; optimizer must be 'adam', got {optimizer!r}.")
+        super().__init__(actor, critic, storage, optimizer=optimizer, **kwargs)
+        self.on_cuda = torch.device(self.device).type == "cuda"
+        self.cuda_graph = cuda_graph and self.on_cuda
+        self.lr_tensor = torch.tensor(float(self.learning_rate), device=self.device)
+        params = list(chain(self.actor.parameters(), self.critic.parameters()))
+        # a tensor lr needs capturable (CUDA) or the single-tensor path (CPU)
+        self.optimizer = torch.optim.Adam(params, lr=self.lr_tensor, capturable=self.on_cuda,
+                                          foreach=True if self.on_cuda else False)
+        self.loss_sums = torch.zeros(3, device=self.device)  # value, surrogate, entropy
+        self._static: dict | None = None
+        self._graph: torch.cuda.CUDAGraph | None = None
+        self._normalizer_std: list = []
+
+    # ------------------------------------------------------------------ update
+    def _falls_back(self) -> bool:
+        """True where the update needs what the graphed step does not do (then rsl-rl's own update runs)."""
+        return bool(self.actor.is_recurrent or self.critic.is_recurrent or self.rnd or self.symmetry
+                    or self.is_multi_gpu or self.use_mixed_precision or self.normalize_advantage_per_mini_batch)
+
+    def update(self) -> dict[str, float]:
+        """Optimization epochs over the stored rollout; returns the mean losses like rsl-rl's PPO.update."""
+        if self._falls_back():
+            self.learning_rate = float(self.lr_tensor)
+            for group in self.optimizer.param_groups:
+                group["lr"] = self.learning_rate
+            losses = super().update()
+            self.lr_tensor.fill_(self.learning_rate)
+            for group in self.optimizer.param_groups:
+                group["lr"] = self.lr_tensor
+            return losses
+        st = self.storage
+        mini_batch = st.num_envs * st.num_transitions_per_env // self.num_mini_batches
+        # the same draw as rsl-rl's mini_batch_generator: one permutation, reused by every epoch
+        indices = torch.randperm(self.num_mini_batches * mini_batch, requires_grad=False, device=self.device)
+        sources = self._flat_sources()
+        if self._static is None:
+            self._static = {key: torch.empty((mini_batch, *src.shape[1:]), dtype=src.dtype, device=self.device)
+                            for key, src in sources.items()}
+        self.loss_sums.zero_()
+        for _ in range(self.num_learning_epochs):
+            for i in range(self.num_mini_batches):
+                batch_idx = indices[i * mini_batch : (i + 1) * mini_batch]
+                for key, src in sources.items():
+                    torch.index_select(src, 0, batch_idx, out=self._static[key])
+                self._run_step()
+        obs = st.observations.flatten(0, 1)
+        self.actor.update_normalization(obs)  # type: ignore
+        self.critic.update_normalization(obs)  # type: ignore
+        self._keep_normalizer_buffers()
+        num_updates = self.num_learning_epochs * self.num_mini_batches
+        value, surrogate, entropy, lr = torch.cat([self.loss_sums / num_updates, self.lr_tensor.view(1)]).tolist()
+        self.learning_rate = lr
+        st.clear()
+        return {"value": value, "surrogate": surrogate, "entropy": entropy}
+
+    def _flat_sources(self) -> dict[str, torch.Tensor]:
+        """The stored rollout flattened to [num_envs * steps, ...], one entry per tensor the step reads."""
+        st = self.storage
+        obs = st.observations.flatten(0, 1)
+        sources = {f"obs/{key}": obs[key] for key in obs.keys()}
+        sources.update(actions=st.actions.flatten(0, 1), values=st.values.flatten(0, 1),
+                       returns=st.returns.flatten(0, 1), old_log_prob=st.actions_log_prob.flatten(0, 1),
+                       advantages=st.advantages.flatten(0, 1))
+        for k, p in enumerate(st.distribution_params):  # type: ignore
+            sources[f"old_dist/{k}"] = p.flatten(0, 1)
+        return sources
+
+    def _run_step(self) -> None:
+        """One mini-batch step from the static buffers: replay the graph (recorded on first use) or run eagerly."""
+        if not self.cuda_graph:
+            self.optimizer.zero_grad()
+            self._mini_batch_step()
+            return
+        if self._graph is None:
+            self._record_graph()
+        self._graph.replay()
+
+    def _mini_batch_step(self) -> None:
+        """rsl-rl's per-mini-batch arithmetic (ppo.py, feed-forward path) with no host read."""
+        b = self._static
+        obs = TensorDict({key[4:]: v for key, v in b.items() if key.startswith("obs/")},
+                         batch_size=[b["actions"].shape[0]], device=self.device)
+        old_dist = tuple(b[f"old_dist/{k}"] for k in range(sum(key.startswith("old_dist/") for key in b)))
+        # the distribution is refreshed without drawing a sample (rsl-rl draws one and discards it)
+        self.actor.distribution.update(self.actor.mlp(self.actor.get_latent(obs)))
+        log_prob = self.actor.get_output_log_prob(b["actions"])
+        values = self.critic(obs)
+        entropy = self.actor.output_entropy
+        if self.desired_kl is not None and self.schedule == "adaptive":
+            with torch.no_grad():
+                kl_mean = self.actor.get_kl_divergence(old_dist, self.actor.output_distribution_params).mean()
+                lr = self.lr_tensor
+                lowered = torch.clamp(lr / _LR_FACTOR, min=_LR_MIN)
+                raised = torch.clamp(lr * _LR_FACTOR, max=_LR_MAX)
+                grow = (kl_mean < self.desired_kl / 2.0) & (kl_mean > 0.0)
+                lr.copy_(torch.where(kl_mean > self.desired_kl * 2.0, lowered, torch.where(grow, raised, lr)))
+        advantages = torch.squeeze(b["advantages"])
+        ratio = torch.exp(log_prob - torch.squeeze(b["old_log_prob"]))
+        surrogate_loss = torch.max(-advantages * ratio,
+                                   -advantages * torch.clamp(ratio, 1.0 - self.clip_param, 1.0 + self.clip_param)).mean()
+        if self.use_clipped_value_loss:
+            clipped = b["values"] + (values - b["values"]).clamp(-self.clip_param, self.clip_param)
+            value_loss = torch.max((values - b["returns"]).pow(2), (clipped - b["returns"]).pow(2)).mean()
+        else:
+            value_loss = (b["returns"] - values).pow(2).mean()
+        loss = surrogate_loss + self.value_loss_coef * value_loss - self.entropy_coef * entropy.mean()
+        loss.backward()
+        nn.utils.clip_grad_norm_(self.actor.parameters(), self.max_grad_norm)
+        nn.utils.clip_grad_norm_(self.critic.parameters(), self.max_grad_norm)
+        self.optimizer.step()
+        with torch.no_grad():
+            self.loss_sums += torch.stack([value_loss, surrogate_loss, entropy.mean()]).detach()
+
+    # ------------------------------------------------------------------ CUDA graph
+    def _record_graph(self) -> None:
+        """Warm up on a side stream (compiles, allocates Adam state), undo its effect, record one step."""
+        params = [p for g in self.optimizer.param_groups for p in g["params"]]
+        saved_params = [p.detach().clone() for p in params]
+        saved_state = {p: {k: v.clone() for k, v in self.optimizer.state[p].items()} for p in params
+                       if p in self.optimizer.state}
+        saved_lr, saved_sums = self.lr_tensor.clone(), self.loss_sums.clone()
+        side = torch.cuda.Stream()
+        side.wait_stream(torch.cuda.current_stream())
+        with torch.cuda.stream(side):
+            for _ in range(3):
+                self.optimizer.zero_grad(set_to_none=True)
+                self._mini_batch_step()
+        torch.cuda.current_stream().wait_stream(side)
+        with torch.no_grad():  # back to the state before the warm-up, in place (the graph keeps these addresses)
+            for p, saved in zip(params, saved_params):
+                p.copy_(saved)
+            for p in params:
+                for k, v in self.optimizer.state[p].items():
+                    v.copy_(saved_state[p][k]) if p in saved_state else v.zero_()  # fresh Adam state is zeros
+            self.lr_tensor.copy_(saved_lr)
+            self.loss_sums.copy_(saved_sums)
+        self.optimizer.zero_grad(set_to_none=True)
+        self._graph = torch.cuda.CUDAGraph()
+        with torch.cuda.graph(self._graph):
+            self._mini_batch_step()
+        self._normalizer_std = [(m, m._std) for m in chain(self.actor.modules(), self.critic.modules())
+                                if isinstance(m, EmpiricalNormalization)]
+
+    def _keep_normalizer_buffers(self) -> None:
+        """EmpiricalNormalization.update rebinds `_std` to a new tensor; copy it back into the one the graph reads."""
+        for module, recorded in self._normalizer_std:
+            if module._std is not recorded:
+                recorded.copy_(module._std)
+                module._std = recorded
+
+    # ------------------------------------------------------------------ checkpoints
+    def save(self) -> dict:
+        """rsl-rl's checkpoint dict, with the learning rate stored as a float (loadable by plain PPO)."""
+        saved = super().save()
+        opt = saved["optimizer_state_dict"]
+        opt["param_groups"] = [{**g, "lr": float(self.lr_tensor)} for g in opt["param_groups"]]
+        return saved
+
+    def load(self, loaded_dict: dict, load_cfg: dict | None, strict: bool) -> bool:
+        """rsl-rl's load; the optimizer keeps reading this algorithm's lr tensor and its own capturable setting."""
+        iteration = super().load(loaded_dict, load_cfg, strict)
+        self._graph = None  # the optimizer's state tensors were replaced: record again on the next update
+        self.lr_tensor.fill_(float(self.optimizer.param_groups[0]["lr"]))
+        self.learning_rate = float(self.lr_tensor)
+        for group in self.optimizer.param_groups:
+            group["lr"], group["capturable"] = self.lr_tensor, self.on_cuda
+        for state in self.optimizer.state.values():
+            if "step" in state:
+                state["step"] = state["step"].to(self.device if self.on_cuda else "cpu")
+        return iteration
