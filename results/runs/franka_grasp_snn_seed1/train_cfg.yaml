@@ -34,9 +34,9 @@ algorithm:
   max_grad_norm: 1.0
 runner:
   num_steps_per_env: 24
-  max_iterations: 100
+  max_iterations: 300
   cpu_max_iterations: 30
-  save_interval: 10
+  save_interval: 25
   obs_groups:
     actor:
     - policy
@@ -46,7 +46,7 @@ runner:
   check_for_nan: false
   torch_compile_mode: null
   experiment_name: franka_grasp_snn
-  run_name: exp12131627_seed1
+  run_name: exp12131819_seed1
   resume: false
   load_run: -1
   checkpoint: -1
