@@ -201,7 +201,7 @@ def measure_training(env, task: str, iterations: int, log_root: str, device: str
     collect = _read_scalars(log_dir, "Perf/collection_time")[2:]  # the first iterations compile and warm up
     learn = _read_scalars(log_dir, "Perf/learning_time")[2:]
     steps = env.num_envs * train_cfg.runner.num_steps_per_env
-    out = {"iterations_timed": len(collect)}
+    out = {"iterations_timed": len(collect), "algorithm": train_cfg.algorithm.class_name}
     if collect:
         c, u = statistics.median(collect), statistics.median(learn)
         out.update(env_steps_per_s=steps / (c + u), collection_s=c, update_s=u, collection_share=c / (c + u))
@@ -213,16 +213,21 @@ def measure_training(env, task: str, iterations: int, log_root: str, device: str
 
 
 def measure_update(env, task: str, device: str, repeats: int = 5) -> dict:
-    """PPO's update alone (5 epochs x mini-batches over one rollout): median wall ms, the GPU's kernel time of one
-    update (torch profiler; CUDA only), and the same with half as many (twice as large) mini-batches."""
+    """PPO's update alone (5 epochs x mini-batches over one rollout), median wall ms: rsl-rl's PPO (with the GPU's
+    kernel time of one update, torch profiler, CUDA only), rsl-rl's PPO with half as many (twice as large)
+    mini-batches, and GraphedPPO (with its recorded-vs-eager check)."""
+    def rsl_rl_ppo(cfg):
+        cfg.algorithm.class_name = "PPO"
+
     def halve_mini_batches(cfg):
+        rsl_rl_ppo(cfg)
         cfg.algorithm.num_mini_batches = max(cfg.algorithm.num_mini_batches // 2, 1)
 
     def graphed(cfg):
         cfg.algorithm.class_name = "grasp_gym.algorithms.graphed_ppo:GraphedPPO"
 
     out = {}
-    variants = (("update_ms", None), ("update_ms_half_mini_batches", halve_mini_batches),
+    variants = (("update_ms", rsl_rl_ppo), ("update_ms_half_mini_batches", halve_mini_batches),
                 ("update_ms_graphed", graphed))
     for key, edit in variants:
         runner, _ = _make_runner(env, task, device, None, edit)
@@ -235,7 +240,7 @@ def measure_update(env, task: str, device: str, repeats: int = 5) -> dict:
             _sync(device)
             times.append((time.perf_counter() - start) * 1e3)
         out[key] = statistics.median(times)
-        if edit is None and torch.device(device).type == "cuda":
+        if edit is rsl_rl_ppo and torch.device(device).type == "cuda":
             from torch.profiler import ProfilerActivity, profile
 
             with profile(activities=[ProfilerActivity.CUDA]) as prof:
@@ -334,7 +339,8 @@ def markdown_report(results: dict) -> str:
             t = r.get(kind)
             if t and "collection_s" in t:
                 mem = f", peak torch memory {t['peak_torch_mem_gib']:.2f} GiB" if "peak_torch_mem_gib" in t else ""
-                lines.append(f"- {r['num_envs']} envs, {kind[6:].upper()} PPO iteration: collection "
+                alg = f" ({t['algorithm'].rsplit(':', 1)[-1]})" if "algorithm" in t else ""
+                lines.append(f"- {r['num_envs']} envs, {kind[6:].upper()} PPO iteration{alg}: collection "
                              f"{t['collection_s']:.3f} s + update {t['update_s']:.3f} s "
                              f"({t['collection_share']:.0%} collection){mem}")
         if "env_steps_per_s_eager" in r:

@@ -32,6 +32,7 @@ def test_cpu_benchmark_writes_json_and_markdown(tmp_path):
     assert row["step_graph_launches"] == 0 and row["env_steps_per_s_eager"] > 0
     assert min(row["step_parts_ms"].values()) > 0
     assert row["train_snn"]["iterations_timed"] == 1 and row["train_ann"]["env_steps_per_s"] > 0
+    assert row["train_snn"]["algorithm"] == "grasp_gym.algorithms.graphed_ppo:GraphedPPO"  # the task default
     assert row["update"]["update_ms"] > 0 and row["update"]["update_ms_half_mini_batches"] > 0
     assert "update_gpu_ms" not in row["update"]  # the kernel time is only read on CUDA
     assert row["update"]["update_ms_graphed"] > 0

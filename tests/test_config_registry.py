@@ -10,8 +10,10 @@ from rsl_rl.algorithms import PPO
 from rsl_rl.env import VecEnv
 from rsl_rl.models import MLPModel
 from rsl_rl.modules.distribution import GaussianDistribution
+from rsl_rl.utils import resolve_callable
 from tensordict import TensorDict
 
+from grasp_gym.algorithms.graphed_ppo import GraphedPPO
 from grasp_gym.envs.base.base_task_config import BaseTaskCfg, BaseTaskCfgPPO
 from grasp_gym.utils.helpers import (
     RUNNER_KEYS,
@@ -290,9 +292,14 @@ def test_runner_dict_matches_rsl_rl():
     # keys OnPolicyRunner / Logger / construct_algorithm read
     for key in ("num_steps_per_env", "save_interval", "obs_groups", "logger", "check_for_nan", "torch_compile_mode"):
         assert key in d
-    ppo_params = set(inspect.signature(PPO.__init__).parameters) - {"self", "actor", "critic", "storage", "device"}
+    ppo_params = set(inspect.signature(PPO.__init__).parameters) | set(inspect.signature(GraphedPPO.__init__).parameters)
+    ppo_params -= {"self", "actor", "critic", "storage", "device", "kwargs"}
     alg = dict(d["algorithm"])
-    assert alg.pop("class_name") == "PPO" and set(alg) <= ppo_params
+    assert resolve_callable(alg.pop("class_name")) is GraphedPPO and set(alg) <= ppo_params
+    assert alg["cuda_graph"] is True
+    plain = BaseTaskCfgPPO()
+    plain.algorithm.class_name = "PPO"  # rsl-rl's own class does not take GraphedPPO's cuda_graph
+    assert "cuda_graph" not in train_cfg_to_runner_dict(plain)["algorithm"]
     mlp_params = set(inspect.signature(MLPModel.__init__).parameters)
     for model in ("actor", "critic"):
         assert d[model]["class_name"] == "MLPModel"

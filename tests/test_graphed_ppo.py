@@ -11,6 +11,7 @@ import torch
 from tensordict import TensorDict
 
 from rsl_rl.algorithms import PPO
+from rsl_rl.models import MLPModel
 from rsl_rl.storage import RolloutStorage
 
 from grasp_gym.algorithms.graphed_ppo import GraphedPPO
@@ -24,15 +25,16 @@ def _obs(gen: torch.Generator) -> TensorDict:
                        "critic": torch.randn(NUM_ENVS, 30, generator=gen)}, batch_size=[NUM_ENVS])
 
 
-def _pair(**alg_cfg):
-    """(rsl-rl PPO, GraphedPPO) with identical models and identical stored rollouts, returns computed."""
+def _pair(model: str = "snn", **alg_cfg):
+    """(rsl-rl PPO, GraphedPPO) with identical models (spiking or rsl-rl's MLP) and identical stored rollouts."""
     torch.manual_seed(0)
     gen = torch.Generator().manual_seed(1)
     obs = _obs(gen)
     groups = {"actor": ["policy"], "critic": ["critic"]}
-    actor = SpikingModel(obs, groups, "actor", NUM_ACTIONS, obs_normalization=True,
-                         distribution_cfg={"class_name": "GaussianDistribution", "init_std": 0.5})
-    critic = SpikingModel(obs, groups, "critic", 1, obs_normalization=True)
+    cls, kwargs = (SpikingModel, {}) if model == "snn" else (MLPModel, {"hidden_dims": [32], "activation": "elu"})
+    actor = cls(obs, groups, "actor", NUM_ACTIONS, obs_normalization=True,
+                distribution_cfg={"class_name": "GaussianDistribution", "init_std": 0.5}, **kwargs)
+    critic = cls(obs, groups, "critic", 1, obs_normalization=True, **kwargs)
     algs = []
     for cls in (PPO, GraphedPPO):
         storage = RolloutStorage("rl", NUM_ENVS, STEPS, obs, [NUM_ACTIONS], "cpu")
@@ -60,9 +62,9 @@ def _update_both(reference, graphed):
     return ref_losses, losses
 
 
-@pytest.mark.parametrize("desired_kl", [0.01, 1e-7])
-def test_update_matches_rsl_rl(desired_kl):
-    reference, graphed = _pair(num_learning_epochs=2, num_mini_batches=2, desired_kl=desired_kl)
+@pytest.mark.parametrize("model,desired_kl", [("snn", 0.01), ("snn", 1e-7), ("ann", 0.01)])
+def test_update_matches_rsl_rl(model, desired_kl):
+    reference, graphed = _pair(model, num_learning_epochs=2, num_mini_batches=2, desired_kl=desired_kl)
     ref_losses, losses = _update_both(reference, graphed)
     assert losses.keys() == ref_losses.keys() == {"value", "surrogate", "entropy"}
     for key in losses:
@@ -77,7 +79,7 @@ def test_update_matches_rsl_rl(desired_kl):
         for key, value in ref_state[name].items():
             torch.testing.assert_close(state[name][key], value, rtol=1e-4, atol=1e-6)
     changed = any(not torch.equal(a, b) for a, b in
-                  zip(ref_state["actor_state_dict"].values(), _pair()[0].save()["actor_state_dict"].values()))
+                  zip(ref_state["actor_state_dict"].values(), _pair(model)[0].save()["actor_state_dict"].values()))
     assert changed  # the update moved the parameters (the comparison above is not between untouched copies)
     assert graphed.storage.step == 0  # storage cleared, as rsl-rl does
 

@@ -384,7 +384,25 @@ def train_cfg_to_runner_dict(train_cfg) -> dict:
         if not isinstance(cfg.get(section), dict) or "class_name" not in cfg[section]:
             raise ValueError(f"train config needs a '{section}' section with a class_name")
     cfg.pop("runner_class_name", None)  # read by the registry, not by rsl-rl
+    _drop_cuda_graph_unless_graphed(cfg["algorithm"])
     out = dict(runner)
     out["seed"] = cfg.pop("seed", None)
     out.update(cfg)  # actor, critic, algorithm (and any further section, e.g. a student/teacher pair)
     return out
+
+
+def _drop_cuda_graph_unless_graphed(algorithm: dict) -> None:
+    """`cuda_graph` is a GraphedPPO argument: left out when class_name names another class (e.g. rsl-rl's "PPO")."""
+    if "cuda_graph" not in algorithm:
+        return
+    from rsl_rl.utils import resolve_callable
+
+    from grasp_gym.algorithms.graphed_ppo import GraphedPPO
+
+    try:
+        cls = resolve_callable(algorithm["class_name"])
+    except (ImportError, AttributeError, ValueError):
+        return  # the runner reports the unknown class itself
+    if not (isinstance(cls, type) and issubclass(cls, GraphedPPO)):
+        algorithm.pop("cuda_graph")
+

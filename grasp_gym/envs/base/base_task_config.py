@@ -112,7 +112,10 @@ class BaseTaskCfgPPO(BaseConfig):
         obs_normalization = True
 
     class algorithm:
-        class_name = "PPO"
+        # rsl-rl's PPO update without host reads; on CUDA each mini-batch step is a replayed CUDA graph (235 -> 64 ms
+        # per update at 8192 envs on an H100, docs/performance.md). "PPO" selects rsl-rl's own class.
+        class_name = "grasp_gym.algorithms.graphed_ppo:GraphedPPO"
+        cuda_graph = True  # GraphedPPO only: False launches the same step eagerly
         value_loss_coef = 1.0
         use_clipped_value_loss = True
         clip_param = 0.2
