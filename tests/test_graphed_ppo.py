@@ -84,6 +84,16 @@ def test_update_matches_rsl_rl(model, desired_kl):
     assert graphed.storage.step == 0  # storage cleared, as rsl-rl does
 
 
+def test_features_outside_the_step_run_rsl_rl_update():
+    # per-mini-batch advantage normalization is not in the graphed step: rsl-rl's own update runs, same result
+    reference, graphed = _pair(num_learning_epochs=2, num_mini_batches=2, normalize_advantage_per_mini_batch=True)
+    ref_losses, losses = _update_both(reference, graphed)
+    assert losses == pytest.approx(ref_losses, rel=1e-5)
+    assert graphed.learning_rate == pytest.approx(reference.learning_rate, rel=1e-6)
+    assert graphed.optimizer.param_groups[0]["lr"] is graphed.lr_tensor  # back to the device lr afterwards
+    assert float(graphed.lr_tensor) == pytest.approx(reference.learning_rate, rel=1e-6)
+
+
 def test_checkpoint_round_trip_with_plain_ppo():
     reference, graphed = _pair(num_learning_epochs=1, num_mini_batches=2)
     _update_both(reference, graphed)

@@ -43,8 +43,7 @@ class GraphedPPO(PPO):
         self.lr_tensor = torch.tensor(float(self.learning_rate), device=self.device)
         params = list(chain(self.actor.parameters(), self.critic.parameters()))
         # a tensor lr needs capturable (CUDA) or the single-tensor path (CPU)
-        self.optimizer = torch.optim.Adam(params, lr=self.lr_tensor, capturable=self.on_cuda,
-                                          foreach=True if self.on_cuda else False)
+        self.optimizer = torch.optim.Adam(params, lr=self.lr_tensor, capturable=self.on_cuda, foreach=self.on_cuda)
         self.loss_sums = torch.zeros(3, device=self.device)  # value, surrogate, entropy
         self._static: dict | None = None
         self._graph: torch.cuda.CUDAGraph | None = None
