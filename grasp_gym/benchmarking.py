@@ -257,7 +257,7 @@ def measure_update(env, task: str, device: str, repeats: int = 5) -> dict:
 
 def _graphed_vs_eager(alg) -> dict:
     """One GraphedPPO update replayed as CUDA graphs (on CUDA) and the same update from the same state launched
-    eagerly: the largest parameter and loss differences (GPU atomics make them small, not zero), next to the
+    eagerly: the largest parameter and loss differences (0 where the kernels are deterministic), next to the
     largest parameter change of the update itself for scale."""
     saved, recorded = copy.deepcopy(alg.save()), alg.cuda_graph
     runs = []
