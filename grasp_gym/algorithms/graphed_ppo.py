@@ -1,8 +1,9 @@
 """GraphedPPO: rsl-rl-lib 5's PPO with a sync-free mini-batch step that runs as one CUDA graph on the GPU.
 
 rsl-rl's update is host-bound at 8192 envs (docs/performance.md: 229 ms wall for 60 ms of kernels on an H100) because
-each mini-batch synchronizes four to six times (the adaptive-KL comparisons, the `.item()` of the logged losses) and
-launches a few hundred small kernels. Here the same arithmetic is written without a host read:
+each mini-batch synchronizes four to six times (the adaptive-KL comparisons, the `.item()` of the logged losses), so
+the host cannot queue the next mini-batch's kernels while the GPU runs this one. Here the same arithmetic is written
+without a host read:
 
 - the learning rate is a device tensor that Adam reads (capturable Adam on CUDA) and the adaptive-KL rule updates
   with `torch.where`;
