@@ -77,6 +77,18 @@ def measure_env_step(env, steps: int, repeats: int) -> dict:
     return out
 
 
+def measure_compiled_step(env, steps: int, repeats: int) -> dict:
+    """measure_env_step of an env built with sim.compile_env_step, plus the seconds its first steps took (the
+    compilation, and on CUDA the recording)."""
+    n, a = env.num_envs, env.num_actions
+    _sync(env.device)
+    start = time.perf_counter()
+    for _ in range(3):
+        env.step(2.0 * torch.rand(n, a, device=env.device) - 1.0)
+    _sync(env.device)
+    return {"first_steps_s": time.perf_counter() - start, **measure_env_step(env, steps, repeats)}
+
+
 def measure_graph_agreement(build_env, steps: int, seed: int = 0) -> dict:
     """Same seed, same actions: the recorded step against eager steps, and eager against eager again.
 
@@ -347,6 +359,12 @@ def markdown_report(results: dict) -> str:
             lines.append(f"- {r['num_envs']} envs, env.step as {r['step_graph_launches']} graph launches "
                          f"{r['env_step_ms']:.2f} ms, eagerly {r['env_step_ms_eager']:.2f} ms "
                          f"({r['env_steps_per_s_eager']:,.0f} env-steps/s)")
+        if "compiled" in r:
+            c = r["compiled"]
+            ratio = f", {c['env_vs_ceiling']:.0%} of the ceiling" if "env_vs_ceiling" in c else ""
+            lines.append(f"- {r['num_envs']} envs, env.step with sim.compile_env_step: {c['env_step_ms']:.2f} ms as "
+                         f"{c['step_graph_launches']} graph launches ({c['env_steps_per_s']:,.0f} env-steps/s{ratio}), "
+                         f"eagerly {c['env_step_ms_eager']:.2f} ms; first 3 steps (compilation) {c['first_steps_s']:.0f} s")
         if "graph_agreement" in r:
             g = r["graph_agreement"]
             lines.append(f"- {r['num_envs']} envs, recorded vs eager step over {g['steps']} steps (same seed and "

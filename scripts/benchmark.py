@@ -20,6 +20,7 @@ import grasp_gym.envs  # noqa: F401  (registers the tasks)
 from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.benchmarking import (
     markdown_report,
+    measure_compiled_step,
     measure_env_step,
     measure_graph_agreement,
     measure_raw_physics,
@@ -32,7 +33,7 @@ from grasp_gym.modules.spiking import benchmark_forward
 from grasp_gym.utils.task_registry import task_registry
 
 
-SECTIONS = ("physics", "env", "graph", "parts", "inference", "train", "update", "soak")
+SECTIONS = ("physics", "env", "graph", "parts", "inference", "train", "update", "soak", "compiled")
 
 
 def parse_args(argv=None):
@@ -133,10 +134,17 @@ def main(argv=None) -> int:
         if "soak" in sections and args.soak > 0 and n == args.num_envs[0]:
             row["soak"] = measure_soak(env, args.soak)
             _save(stem, results)
-        print(json.dumps(row, indent=1))
         del env
         if args.device.startswith("cuda"):
             torch.cuda.empty_cache()
+        if "compiled" in sections:  # its own env (the flag acts at construction), built after the other is freed
+            env = make_env(args.task, n, args.device, ["sim.compile_env_step=true"])[0]
+            row["compiled"] = measure_compiled_step(env, args.steps, args.repeats)
+            if "physics_steps_per_s" in row:
+                row["compiled"]["env_vs_ceiling"] = row["compiled"]["env_steps_per_s"] / (row["physics_steps_per_s"] / decimation)
+            _save(stem, results)
+            del env
+        print(json.dumps(row, indent=1))
     _save(stem, results)
     print(markdown_report(results))
     print(f"wrote {stem}.json and {stem}.md")

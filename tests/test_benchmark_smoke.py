@@ -38,6 +38,8 @@ def test_cpu_benchmark_writes_json_and_markdown(tmp_path):
     assert row["update"]["update_ms_graphed"] > 0
     g = row["update"]["graphed_vs_eager"]  # on the CPU both runs are eager: bit-for-bit the same update
     assert g["recorded"] is False and g["max_param_diff"] == 0.0 and g["max_param_change"] > 0
+    c = row["compiled"]  # sim.compile_env_step: the compiled step ran (on the CPU nothing is recorded)
+    assert c["env_step_ms"] > 0 and c["first_steps_s"] > 0 and c["step_graph_launches"] == 0
     assert row["soak"] == {**row["soak"], "nonfinite_worlds_reset": 0, "nan_observations": 0}
     assert os.path.isfile(tmp_path / json_name.replace(".json", ".md"))
 

@@ -67,6 +67,9 @@ class BaseTask(VecEnv):
         self._eager_steps = 0
         self._record_failed = False
 
+        if cfg.sim.compile_env_step:
+            # inductor fuses the step's ~500 small torch ops; the warp launches stay opaque (WarpSim._launch)
+            self._device_step = torch.compile(self._device_step, dynamic=False)
         self._init_buffers()
         # what the ending episodes achieved, copied before the reset clears it (valid where dones; evaluation reads
         # it): device buffers written in place, so extras["final"] is the same dict every step

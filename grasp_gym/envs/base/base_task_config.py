@@ -25,6 +25,7 @@ class BaseTaskCfg(BaseConfig):
         # of random extreme actions peaked at 69
         use_cuda_graph = True  # capture the decimated physics step as one CUDA graph
         capture_env_step = True  # record the whole env.step as CUDA graphs (needs use_cuda_graph; CUDA only)
+        compile_env_step = False  # torch.compile the step's torch ops into fused kernels (first step compiles)
         gravity = [0.0, 0.0, -9.81]  # m/s^2
         overflow_check_interval = 100  # env steps between contact-capacity checks (one host sync each)
 
