@@ -130,7 +130,7 @@ class WarpSim:
         """Physics, kinematics and reset are all captured (what an env-step recording needs)."""
         return None not in (self.physics_graph, self.kinematics_graph, self.reset_graph)
 
-    @torch._dynamo.disable  # a torch.compile'd env step calls warp here as an opaque step
+    @torch.compiler.disable  # a torch.compile'd env step calls warp here as an opaque step
     def _launch(self, graph, eager) -> None:
         """Launch a captured graph (or hand it to the recorder), else run its Python launch sequence."""
         if graph is None:
