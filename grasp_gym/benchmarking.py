@@ -362,9 +362,10 @@ def markdown_report(results: dict) -> str:
         if "compiled" in r:
             c = r["compiled"]
             ratio = f", {c['env_vs_ceiling']:.0%} of the ceiling" if "env_vs_ceiling" in c else ""
-            lines.append(f"- {r['num_envs']} envs, env.step with sim.compile_env_step: {c['env_step_ms']:.2f} ms as "
-                         f"{c['step_graph_launches']} graph launches ({c['env_steps_per_s']:,.0f} env-steps/s{ratio}), "
-                         f"eagerly {c['env_step_ms_eager']:.2f} ms; first 3 steps (compilation) {c['first_steps_s']:.0f} s")
+            lines.append(f"- {r['num_envs']} envs, env.step with sim.compile_env_step: {c['env_step_ms']:.2f} ms "
+                         f"as {c['step_graph_launches']} graph launches ({c['env_steps_per_s']:,.0f} env-steps/s"
+                         f"{ratio}), eagerly {c['env_step_ms_eager']:.2f} ms; first 3 steps (compilation) "
+                         f"{c['first_steps_s']:.0f} s")
         if "graph_agreement" in r:
             g = r["graph_agreement"]
             lines.append(f"- {r['num_envs']} envs, recorded vs eager step over {g['steps']} steps (same seed and "

@@ -139,9 +139,9 @@ def main(argv=None) -> int:
             torch.cuda.empty_cache()
         if "compiled" in sections:  # its own env (the flag acts at construction), built after the other is freed
             env = make_env(args.task, n, args.device, ["sim.compile_env_step=true"])[0]
-            row["compiled"] = measure_compiled_step(env, args.steps, args.repeats)
+            compiled = row["compiled"] = measure_compiled_step(env, args.steps, args.repeats)
             if "physics_steps_per_s" in row:
-                row["compiled"]["env_vs_ceiling"] = row["compiled"]["env_steps_per_s"] / (row["physics_steps_per_s"] / decimation)
+                compiled["env_vs_ceiling"] = compiled["env_steps_per_s"] / (row["physics_steps_per_s"] / decimation)
             _save(stem, results)
             del env
         print(json.dumps(row, indent=1))
