@@ -78,20 +78,30 @@ def _default_sigint() -> None:
 
 
 def warm_up(args) -> None:
-    """Train the first task for one iteration into a throwaway log folder before the measured runs.
+    """Train every task for one iteration into a throwaway log folder before the measured runs.
 
     Warp compiles the scene's kernels on first use (minutes on a fresh GPU machine) and caches them on disk; done
     here once, that time is not spent inside every run's --max_seconds (on 2026-12-13 it was, and the SNN runs,
-    slower to start, reached fewer iterations than the ANN runs beside them)."""
+    slower to start, reached fewer iterations than the ANN runs beside them). The first task goes alone (it compiles
+    the shared warp kernels); the others follow args.parallel at once, each compiling its own network (torch.compile
+    of an SNN took 31 s of a run's first iteration when only the ANN task had been warmed up)."""
+    start = time.time()
     with tempfile.TemporaryDirectory() as tmp:
-        cmd = _train_command(args, args.tasks[0], args.seeds[0], "warmup", max_iterations=1)
-        start = time.time()
-        done = subprocess.run(cmd, env={**os.environ, "GRASP_GYM_LOG_DIR": tmp}, stdout=subprocess.DEVNULL,
-                              stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        tail = done.stderr.strip().splitlines()[-1:] or ["(no output)"]
-        raise RuntimeError(f"warm-up training of {args.tasks[0]} exited {done.returncode}: {tail[0]}")
-    print(f"[experiment] warm-up (kernel compilation) took {time.time() - start:.0f} s")
+        env = {**os.environ, "GRASP_GYM_LOG_DIR": tmp}
+        first, rest = args.tasks[:1], args.tasks[1:]
+        for batch in [first] + [rest[i:i + args.parallel] for i in range(0, len(rest), args.parallel)]:
+            procs = [(task, subprocess.Popen(_train_command(args, task, args.seeds[0], "warmup", max_iterations=1),
+                                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True))
+                     for task in batch]
+            for task, proc in procs:
+                _, err = proc.communicate()
+                if proc.returncode != 0:
+                    for _, other in procs:
+                        other.kill()
+                        other.wait()
+                    tail = err.strip().splitlines()[-1:] or ["(no output)"]
+                    raise RuntimeError(f"warm-up training of {task} exited {proc.returncode}: {tail[0]}")
+    print(f"[experiment] warm-up (kernel compilation, {len(args.tasks)} tasks) took {time.time() - start:.0f} s")
 
 
 def train_all(args, stamp):

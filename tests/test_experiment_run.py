@@ -1,4 +1,6 @@
-"""experiment.py run: the kernel-compiling warm-up before the measured runs, and what a failing one leaves behind."""
+"""experiment.py run: the kernel-compiling warm-up before the measured runs, a failing one, and a whole toy run."""
+import csv
+import json
 import os
 import subprocess
 import sys
@@ -16,3 +18,31 @@ def test_failed_warm_up_stops_the_experiment_with_one_line(tmp_path):
     (line,) = [x for x in p.stderr.splitlines() if x.startswith("error:")]
     assert "warm-up training of franka_grasp_snn exited 2" in line and "unknown config path 'env.nope'" in line
     assert os.listdir(results) == [] and not logs.exists()  # no training started, no run folder written
+
+
+def test_run_trains_evaluates_and_reports_two_configs(tmp_path):
+    """The whole experiment on the CPU at toy size: warm-ups of both tasks, two runs at once, evaluation, energy."""
+    results, logs = tmp_path / "results", tmp_path / "logs"
+    cmd = [sys.executable, os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "experiment.py"), "run", "--tasks",
+           "franka_grasp_snn", "franka_grasp_ann", "--seeds", "1", "--max_iterations", "1", "--num_envs", "4",
+           "--eval_episodes", "4", "--parallel", "2", "--results_dir", str(results)]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=900,
+                       env=dict(os.environ, GRASP_GYM_LOG_DIR=str(logs)))
+    assert p.returncode == 0, p.stderr[-3000:]
+    assert "warm-up (kernel compilation, 2 tasks)" in p.stdout
+    for task in ("franka_grasp_snn", "franka_grasp_ann"):
+        assert len(os.listdir(logs / task)) == 1  # the measured run only: warm-ups wrote to a throwaway folder
+        run = results / "runs" / f"{task}_seed1"
+        with open(run / "eval.json") as f:
+            assert json.load(f)["episodes"] == 4
+        with open(run / "meta.json") as f:
+            meta = json.load(f)
+        assert meta["concurrent_runs"] == 2 and meta["checkpoint"] == "model_0.pt" and meta["card"] == "cpu"
+        with open(run / "scalars.csv") as f:
+            rows = list(csv.DictReader(f))
+        assert [r["env_steps"] for r in rows] == ["96"]  # 4 envs x 24 steps per env in the one iteration
+        assert (run / "model_final.pt").is_file()
+    with open(results / "energy.json") as f:
+        assert json.load(f)["ann_checkpoint"].startswith("franka_grasp_ann/")
+    readme = (results / "README.md").read_text()
+    assert "| SNN + CRL | ≈ 80 % |" in readme and "| ANN + CRL | ≈ 50 % |" in readme
