@@ -83,8 +83,8 @@ def warm_up(args) -> None:
     Warp compiles the scene's kernels on first use (minutes on a fresh GPU machine) and caches them on disk; done
     here once, that time is not spent inside every run's --max_seconds (on 2026-12-13 it was, and the SNN runs,
     slower to start, reached fewer iterations than the ANN runs beside them). The first task goes alone (it compiles
-    the shared warp kernels); the others follow args.parallel at once, each compiling its own network (torch.compile
-    of an SNN took 31 s of a run's first iteration when only the ANN task had been warmed up)."""
+    the shared warp kernels); the others follow args.parallel at once, each compiling its own network (with only the
+    ANN task warmed up, an SNN run's first iteration took 31 s on 2026-12-13, the ANN runs' about 1 s)."""
     start = time.time()
     with tempfile.TemporaryDirectory() as tmp:
         env = {**os.environ, "GRASP_GYM_LOG_DIR": tmp}
