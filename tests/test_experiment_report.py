@@ -50,9 +50,9 @@ def test_report_draws_figures_and_table(tmp_path):
     readme = write_report(str(tmp_path))
     text = open(readme).read()
     assert "These runs are made up for the test." in text  # notes.md is carried into the page
-    assert "| SNN + CRL | ≈ 80 % | 91.2 % (89.2–93.2)" in text
-    assert "| ANN + CRL | ≈ 50 % | 40.0 %" in text and "TEST CARD" in text
-    assert "| 0.1 min | TEST CARD |" in text  # three iterations of 1.5 s
+    assert "| SNN + CRL | ≈ 80 % | 91.2 % (1 seed) | 91.2 % (89.2–93.2)" in text
+    assert "| ANN + CRL | ≈ 50 % | 40.0 % (1 seed) | 40.0 %" in text and "TEST CARD" in text
+    assert "| 1 | 1 M | 0.1 min | TEST CARD |" in text  # seed 1; 3 x 8192 x 24 = 0.59 M steps in 3 x 1.5 s
     assert "Not run yet: SNN vanilla, ANN vanilla." in text
     for png in ("success_vs_steps.png", "return_vs_steps.png", "reward_components.png"):
         assert os.path.getsize(tmp_path / png) > 1000
@@ -74,3 +74,20 @@ def test_time_to_threshold_uses_the_checkpoint_evaluations(tmp_path):
     # wall-clock after iterations 0, 1, 2: 1.5, 3.0, 4.5 s; 50 % and 70 % first reached at iteration 1, 80 and 90 at 2
     assert "| franka_grasp_snn_seed1 | 3 s | 3 s | 4 s | 4 s | 1 |" in text
     assert "| franka_grasp_ann_seed1 *(train)* | — | — | — | — | 1 |" in text
+
+
+def test_report_gives_the_spread_over_seeds(tmp_path):
+    runs = tmp_path / "runs"
+    for seed, rate in ((1, 0.9), (2, 0.5)):
+        folder = runs / f"franka_grasp_snn_seed{seed}"
+        folder.mkdir(parents=True)
+        events = tmp_path / f"ev_{seed}"
+        _write_events(str(events), [0.0, rate, rate])
+        write_csv(scalar_rows(str(events), 8192, 24), str(folder / "scalars.csv"))
+        (folder / "meta.json").write_text(json.dumps({"task": "franka_grasp_snn", "seed": seed, "card": "TEST CARD"}))
+        (folder / "eval.json").write_text(json.dumps({"episodes": 1000, "grasp_rate": rate, "grasp_ci": [rate - 0.02,
+                                                      rate + 0.02], "lift_rate": 0.0}))
+    text = open(write_report(str(tmp_path))).read()
+    # mean of 90 % and 50 % is 70 %; each lies 20 points from it (the std over seeds, ddof 0)
+    assert "| SNN + CRL | ≈ 80 % | 70.0 ± 20.0 % | 90.0 % (88.0–92.0), 50.0 % (48.0–52.0) |" in text
+    assert "| 1000, 1000 | 1, 2 |" in text

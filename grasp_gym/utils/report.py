@@ -72,8 +72,9 @@ def _curve(runs: list, key: str, source: str = "rows"):
     return steps, np.nanmean(values, axis=0), np.nanstd(values, axis=0)
 
 
-def plot_curves(runs: dict, key: str, ylabel: str, path: str, scale: float = 1.0, source: str = "rows") -> None:
-    """One line per task (mean over seeds) with a ±std band, against env steps."""
+def plot_curves(runs: dict, key: str, ylabel: str, path: str, scale: float = 1.0, source: str = "rows",
+                limits: tuple | None = None) -> None:
+    """One line per task (mean over seeds) with a ±std band (clipped to limits, e.g. 0-100 %), against env steps."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -83,7 +84,10 @@ def plot_curves(runs: dict, key: str, ylabel: str, path: str, scale: float = 1.0
     for task, task_runs in sorted(runs.items()):
         steps, mean, std = _curve(task_runs, key, source)
         ax.plot(steps / 1e6, scale * mean, label=f"{LABELS.get(task, task)} (n={len(task_runs)})")
-        ax.fill_between(steps / 1e6, scale * (mean - std), scale * (mean + std), alpha=0.2)
+        low, high = scale * (mean - std), scale * (mean + std)
+        if limits is not None:
+            low, high = low.clip(*limits), high.clip(*limits)
+        ax.fill_between(steps / 1e6, low, high, alpha=0.2)
     ax.set_xlabel("env steps (millions)")
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
@@ -120,6 +124,16 @@ def plot_components(run: dict, path: str) -> None:
     plt.close(fig)
 
 
+def _mean_std(rates: list) -> str:
+    """Mean ± std (over seeds, ddof 0 as the figures' bands) of grasp rates in %; one seed: its value alone."""
+    import numpy as np
+
+    values = 100.0 * np.array(rates, dtype=float)
+    if len(values) == 1:
+        return f"{values[0]:.1f} % (1 seed)"
+    return f"{values.mean():.1f} ± {values.std():.1f} %"
+
+
 def _fmt_time(row) -> str:
     return "—" if row is None else f"{row['wall_s']:.0f} s"
 
@@ -133,9 +147,9 @@ def readme_text(runs: dict, energy_md: str | None = None, notes_md: str | None =
     if notes_md:
         lines += [notes_md.strip(), ""]
     lines += [
-             "| config | paper | ours: grasp success (95 % CI) | lift success | episodes | seeds | env steps | "
-             "training wall-clock | card |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| config | paper | ours: mean ± std over seeds | ours per seed: grasp success (95 % CI) | lift success | "
+             "episodes | seeds | env steps | training wall-clock | card |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for task in [t for t in PAPER_SUCCESS if t in runs] + sorted(set(runs) - set(PAPER_SUCCESS)):
         task_runs = runs[task]
         evals = [r["eval"] for r in task_runs if r["eval"]]
@@ -144,13 +158,15 @@ def readme_text(runs: dict, energy_md: str | None = None, notes_md: str | None =
                               for e in evals)
             lifts = ", ".join(f"{100 * e['lift_rate']:.1f} %" for e in evals)
             episodes = ", ".join(str(e["episodes"]) for e in evals)
+            spread = _mean_std([e["grasp_rate"] for e in evals])
         else:
-            rates = lifts = episodes = "not evaluated"
+            rates = lifts = episodes = spread = "not evaluated"
         steps = ", ".join(f"{r['rows'][-1]['env_steps'] / 1e6:.0f} M" for r in task_runs)
         cards = ", ".join(sorted({r["meta"].get("card", "?") for r in task_runs}))
         walls = ", ".join(f"{r['rows'][-1]['wall_s'] / 60:.1f} min" for r in task_runs)
-        lines.append(f"| {LABELS.get(task, task)} | {PAPER_SUCCESS.get(task, '—')} | {rates} | {lifts} | {episodes} | "
-                     f"{len(task_runs)} | {steps} | {walls} | {cards} |")
+        seeds = ", ".join(str(r["meta"].get("seed", "?")) for r in task_runs)
+        lines.append(f"| {LABELS.get(task, task)} | {PAPER_SUCCESS.get(task, '—')} | {spread} | {rates} | {lifts} | "
+                     f"{episodes} | {seeds} | {steps} | {walls} | {cards} |")
     missing = [LABELS[t] for t in PAPER_SUCCESS if t not in runs]
     if missing:
         lines += ["", f"Not run yet: {', '.join(missing)}."]
@@ -188,9 +204,10 @@ def write_report(results_dir: str) -> str:
     success_png = os.path.join(results_dir, "success_vs_steps.png")
     if all(run.get("curve") for task_runs in runs.values() for run in task_runs):
         plot_curves(runs, "Eval/grasp", "grasp success (evaluation of checkpoints, %)", success_png, scale=100.0,
-                    source="curve")
+                    source="curve", limits=(0.0, 100.0))
     else:
-        plot_curves(runs, "Success/grasp", "grasp success (training episodes, %)", success_png, scale=100.0)
+        plot_curves(runs, "Success/grasp", "grasp success (training episodes, %)", success_png, scale=100.0,
+                    limits=(0.0, 100.0))
     plot_curves(runs, "Train/mean_reward", "mean episode return", os.path.join(results_dir, "return_vs_steps.png"))
     snn = runs.get("franka_grasp_snn") or next(iter(runs.values()))
     plot_components(snn[0], os.path.join(results_dir, "reward_components.png"))
