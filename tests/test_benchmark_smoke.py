@@ -38,7 +38,9 @@ def test_cpu_benchmark_writes_json_and_markdown(tmp_path):
     assert row["update"]["update_ms_graphed"] > 0
     g = row["update"]["graphed_vs_eager"]  # on the CPU both runs are eager: bit-for-bit the same update
     assert g["recorded"] is False and g["max_param_diff"] == 0.0 and g["max_param_change"] > 0
-    c = row["compiled"]  # sim.compile_env_step: the compiled step ran (on the CPU nothing is recorded)
+    assert row["step_compiled"] is False  # "auto" keeps the CPU step eager ...
+    c = row["compile_flipped"]  # ... so the A/B env compiles it (on the CPU nothing is recorded)
+    assert c["compile_env_step"] is True
     assert c["env_step_ms"] > 0 and c["first_steps_s"] > 0 and c["step_graph_launches"] == 0
     assert row["soak"] == {**row["soak"], "nonfinite_worlds_reset": 0, "nan_observations": 0}
     assert os.path.isfile(tmp_path / json_name.replace(".json", ".md"))
@@ -52,3 +54,15 @@ def test_bad_arguments_exit_with_a_message(tmp_path):
                            capture_output=True, text=True, timeout=300)
         assert p.returncode == 2 and message in p.stderr
     assert os.listdir(tmp_path) == []
+
+
+def test_profile_step_writes_its_summary(tmp_path):
+    out = tmp_path / "profile.txt"
+    cmd = [sys.executable, os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "profile_step.py"), "--device", "cpu",
+           "--num_envs", "4", "--steps", "1", "--out", str(out)]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-3000:]
+    first, second = out.read_text().splitlines()[:2]
+    assert first.startswith("4 envs: wall ") and "0 kernels/step" in first  # the CPU launches no device kernels
+    assert second.endswith("step compiled: False")  # "auto" leaves the CPU step eager
+    assert "aten::" in out.read_text()  # the profiler's table of CPU ops

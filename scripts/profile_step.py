@@ -1,0 +1,84 @@
+"""Where env.step's time goes: torch profiler over recorded steps, kernels per step and the top kernels by GPU time.
+
+python scripts/profile_step.py                                        # franka_grasp_snn, 8192 envs on cuda:0
+python scripts/profile_step.py --set sim.compile_env_step=false       # the step without torch.compile
+Prints (and with --out writes) one summary line (wall ms per step, summed GPU kernel ms per step, kernels per step,
+warp's share) and the profiler's table. Random actions, as benchmark.py's env section.
+"""
+import argparse
+import os
+import sys
+import time
+
+import torch
+from torch.profiler import ProfilerActivity, profile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from benchmark import make_env  # noqa: E402  (the benchmark's env builder)
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--task", default="franka_grasp_snn")
+    p.add_argument("--num_envs", type=int, default=8192)
+    p.add_argument("--device", default="cuda:0" if torch.cuda.is_available() else "cpu")
+    p.add_argument("--steps", type=int, default=50, help="profiled steps (after 20 warm-up steps and 50 timed ones)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="SECTION.FIELD=VALUE")
+    p.add_argument("--out", default=None, help="also write the report to this file")
+    args = p.parse_args(argv)
+    if args.num_envs < 1 or args.steps < 1:
+        p.error("--num_envs and --steps must be positive")
+    if args.device.startswith("cuda") and not torch.cuda.is_available():
+        p.error(f"--device {args.device} requested but CUDA is not available")
+    return args
+
+
+def is_warp_kernel(name: str) -> bool:
+    """warp names its CUDA kernels <function>_<hash>_cuda_kernel_forward."""
+    return "_cuda_kernel_forward" in name
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    env, _ = make_env(args.task, args.num_envs, args.device, args.overrides)
+    cuda = env.device.type == "cuda"
+    sync = torch.cuda.synchronize if cuda else (lambda: None)
+
+    def step():
+        env.step(2.0 * torch.rand(env.num_envs, env.num_actions, device=env.device) - 1.0)
+
+    for _ in range(20):  # compilation, recording, lazy caches
+        step()
+    sync()
+    start = time.perf_counter()
+    for _ in range(50):
+        step()
+    sync()
+    wall_ms = (time.perf_counter() - start) / 50 * 1e3
+    activities = [ProfilerActivity.CPU] + ([ProfilerActivity.CUDA] if cuda else [])
+    with profile(activities=activities) as prof:
+        for _ in range(args.steps):
+            step()
+        sync()
+    events = prof.key_averages()
+    kernels = [e for e in events if e.self_device_time_total > 0]
+    gpu_ms = sum(e.self_device_time_total for e in kernels) / 1e3 / args.steps
+    warp_ms = sum(e.self_device_time_total for e in kernels if is_warp_kernel(e.key)) / 1e3 / args.steps
+    count = sum(e.count for e in kernels) / args.steps
+    warp_count = sum(e.count for e in kernels if is_warp_kernel(e.key)) / args.steps
+    lines = [f"{args.num_envs} envs: wall {wall_ms:.3f} ms/step, GPU kernels {gpu_ms:.3f} ms/step, {count:.0f} "
+             f"kernels/step",
+             f"warp kernels {warp_ms:.3f} ms/step ({warp_count:.0f} kernels), others (torch, inductor, copies) "
+             f"{gpu_ms - warp_ms:.3f} ms/step ({count - warp_count:.0f} kernels); step compiled: {env.step_compiled}",
+             events.table(sort_by="self_device_time_total" if cuda else "self_cpu_time_total", row_limit=40,
+                          max_name_column_width=70)]
+    report = "\n".join(lines)
+    print(report)
+    if args.out:
+        with open(args.out, "w") as f:
+            f.write(report + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
