@@ -77,9 +77,9 @@ def measure_env_step(env, steps: int, repeats: int) -> dict:
     return out
 
 
-def measure_compiled_step(env, steps: int, repeats: int) -> dict:
-    """measure_env_step of an env built with sim.compile_env_step, plus the seconds its first steps took (the
-    compilation, and on CUDA the recording)."""
+def measure_fresh_step(env, steps: int, repeats: int) -> dict:
+    """measure_env_step of a new env, plus the seconds its first 3 steps took (with sim.compile_env_step the
+    compilation; on CUDA the recording)."""
     n, a = env.num_envs, env.num_actions
     _sync(env.device)
     start = time.perf_counter()
@@ -356,16 +356,17 @@ def markdown_report(results: dict) -> str:
                              f"{t['collection_s']:.3f} s + update {t['update_s']:.3f} s "
                              f"({t['collection_share']:.0%} collection){mem}")
         if "env_steps_per_s_eager" in r:
-            lines.append(f"- {r['num_envs']} envs, env.step as {r['step_graph_launches']} graph launches "
+            how = " (sim.compile_env_step: compiled)" if r.get("step_compiled") else ""
+            lines.append(f"- {r['num_envs']} envs, env.step{how} as {r['step_graph_launches']} graph launches "
                          f"{r['env_step_ms']:.2f} ms, eagerly {r['env_step_ms_eager']:.2f} ms "
                          f"({r['env_steps_per_s_eager']:,.0f} env-steps/s)")
-        if "compiled" in r:
-            c = r["compiled"]
+        if "compile_flipped" in r:
+            c = r["compile_flipped"]
             ratio = f", {c['env_vs_ceiling']:.0%} of the ceiling" if "env_vs_ceiling" in c else ""
-            lines.append(f"- {r['num_envs']} envs, env.step with sim.compile_env_step: {c['env_step_ms']:.2f} ms "
-                         f"as {c['step_graph_launches']} graph launches ({c['env_steps_per_s']:,.0f} env-steps/s"
-                         f"{ratio}), eagerly {c['env_step_ms_eager']:.2f} ms; first 3 steps (compilation) "
-                         f"{c['first_steps_s']:.0f} s")
+            flag = str(c["compile_env_step"]).lower()
+            lines.append(f"- {r['num_envs']} envs, env.step with sim.compile_env_step={flag}: {c['env_step_ms']:.2f} "
+                         f"ms as {c['step_graph_launches']} graph launches ({c['env_steps_per_s']:,.0f} env-steps/s"
+                         f"{ratio}), eagerly {c['env_step_ms_eager']:.2f} ms; first 3 steps {c['first_steps_s']:.1f} s")
         if "graph_agreement" in r:
             g = r["graph_agreement"]
             lines.append(f"- {r['num_envs']} envs, recorded vs eager step over {g['steps']} steps (same seed and "

@@ -20,8 +20,8 @@ import grasp_gym.envs  # noqa: F401  (registers the tasks)
 from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.benchmarking import (
     markdown_report,
-    measure_compiled_step,
     measure_env_step,
+    measure_fresh_step,
     measure_graph_agreement,
     measure_raw_physics,
     measure_soak,
@@ -33,7 +33,7 @@ from grasp_gym.modules.spiking import benchmark_forward
 from grasp_gym.utils.task_registry import task_registry
 
 
-SECTIONS = ("physics", "env", "graph", "parts", "inference", "train", "update", "soak", "compiled")
+SECTIONS = ("physics", "env", "graph", "parts", "inference", "train", "update", "soak", "compile")
 
 
 def parse_args(argv=None):
@@ -95,6 +95,7 @@ def main(argv=None) -> int:
         results["runs"].append(row)  # filled section by section and saved after each: a killed run keeps them
         env, train_cfg = make_env(args.task, n, args.device)
         decimation = env.cfg.sim.decimation
+        row["step_compiled"] = default_compiled = env.step_compiled  # sim.compile_env_step "auto": on CUDA
         if "physics" in sections:
             row["physics_steps_per_s"] = measure_raw_physics(env.sim, args.steps, args.repeats)
             _save(stem, results)
@@ -137,11 +138,13 @@ def main(argv=None) -> int:
         del env
         if args.device.startswith("cuda"):
             torch.cuda.empty_cache()
-        if "compiled" in sections:  # its own env (the flag acts at construction), built after the other is freed
-            env = make_env(args.task, n, args.device, ["sim.compile_env_step=true"])[0]
-            compiled = row["compiled"] = measure_compiled_step(env, args.steps, args.repeats)
+        if "compile" in sections:  # A/B: sim.compile_env_step flipped, its own env built after the other is freed
+            flipped = not default_compiled
+            env = make_env(args.task, n, args.device, [f"sim.compile_env_step={str(flipped).lower()}"])[0]
+            other = row["compile_flipped"] = {"compile_env_step": flipped,
+                                              **measure_fresh_step(env, args.steps, args.repeats)}
             if "physics_steps_per_s" in row:
-                compiled["env_vs_ceiling"] = compiled["env_steps_per_s"] / (row["physics_steps_per_s"] / decimation)
+                other["env_vs_ceiling"] = other["env_steps_per_s"] / (row["physics_steps_per_s"] / decimation)
             _save(stem, results)
             del env
         print(json.dumps(row, indent=1))

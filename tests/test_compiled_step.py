@@ -25,6 +25,7 @@ def test_compiled_step_matches_the_plain_step_through_resets():
     compiled = make_cpu_env(4, **{"env.episode_length_s": 0.1, "sim.compile_env_step": True})
     g = torch.Generator().manual_seed(3)
     actions = [2.0 * torch.rand(4, plain.num_actions, generator=g) - 1.0 for _ in range(STEPS)]
+    assert compiled.step_compiled and "_device_step" in vars(compiled)  # the instance holds the compiled step
     expected = _rollout(plain, actions)
     graphs_before = counters["stats"]["unique_graphs"]
     with inductor_config.patch(fallback_random=True):  # inductor draws torch's random numbers (compiled lazily here)
@@ -35,3 +36,9 @@ def test_compiled_step_matches_the_plain_step_through_resets():
         assert torch.equal(done_e, done_c)
         assert torch.allclose(obs_e, obs_c, atol=1e-4)
         assert torch.allclose(rew_e, rew_c, atol=1e-4)
+
+
+def test_auto_leaves_the_cpu_step_eager(grasp_env):
+    # the default "auto" compiles on CUDA only: on the CPU the step is the plain bound method
+    assert grasp_env.cfg.sim.compile_env_step == "auto"
+    assert not grasp_env.step_compiled and "_device_step" not in vars(grasp_env)

@@ -139,7 +139,9 @@ def test_set_overrides_env_and_train():
         "curriculum.stages=[{'until_step': 10, 'weights': {'task': 1.0}}]", "sim.gravity=(0, 0, -1)",
         "train.algorithm.learning_rate=3e-4", "train.runner.torch_compile_mode='default'",
         "train.runner.run_name=2024", "train.seed=7", "train.runner.obs_groups.critic=['policy']",
+        "sim.compile_env_step=true",  # a tri-state field ("auto" / True / False) takes true and false as bools
     ])
+    assert env_cfg.sim.compile_env_step is True
     assert env_cfg.rewards.scales.task == 2.0 and isinstance(env_cfg.rewards.scales.task, float)
     assert env_cfg.sim.decimation == 8 and env_cfg.sim.integrator == "euler"
     assert env_cfg.sim.use_cuda_graph is False
@@ -164,6 +166,7 @@ def test_set_overrides_env_and_train():
     ("train.runner.obs_groups=[1]", r"expected dict, got list"),
     ("sim=1", r"'sim' is a config section"),
     ("sim.dt.x=1", r"'sim\.dt' is a float field, not a section"),
+    ("sim.compile_env_step=sometimes", r"compile_env_step': expected 'auto', true or false, got str \('sometimes'\)"),
     ("sim.dt", r"--set expects section\.field=value"),
 ])
 def test_set_override_errors(item, pattern):

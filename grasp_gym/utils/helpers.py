@@ -72,11 +72,18 @@ def _type_name(value) -> str:
     return "None" if value is None else type(value).__name__
 
 
+def _is_tristate(default) -> bool:
+    """A switch whose default is "auto" takes "auto", True or False (e.g. sim.compile_env_step)."""
+    return isinstance(default, str) and default == "auto"
+
+
 def _coerce(path: str, default, value):
     """Return value checked against the type of default (int promoted to float); ValueError when it doesn't fit."""
     ok = True
     if default is None:
         pass
+    elif _is_tristate(default):
+        ok = value == "auto" or isinstance(value, bool)
     elif isinstance(default, bool):
         ok = isinstance(value, bool)
     elif isinstance(default, int):
@@ -95,6 +102,8 @@ def _coerce(path: str, default, value):
         expected = "list or tuple" if isinstance(default, (list, tuple)) else _type_name(default)
         if isinstance(default, float):
             expected = "float (or int)"
+        if _is_tristate(default):
+            expected = "'auto', true or false"
         raise ValueError(f"wrong type for '{path}': expected {expected}, got {_type_name(value)} ({value!r})")
     return value
 
@@ -122,7 +131,7 @@ def update_class_from_dict(obj, data: dict, strict: bool = True, _path: str = ""
 def _parse_value(path: str, raw: str, default):
     """Parse the text of one override as a Python literal, following the default's type."""
     text = raw.strip()
-    if isinstance(default, bool) and text in ("true", "false"):
+    if (isinstance(default, bool) or _is_tristate(default)) and text in ("true", "false"):
         return text == "true"
     try:
         value = ast.literal_eval(text)
@@ -135,7 +144,8 @@ def _parse_value(path: str, raw: str, default):
             except ValueError:
                 pass
         raise ValueError(f"cannot parse value {raw!r} for '{path}' as a Python literal (quote strings: '\"...\"')")
-    if isinstance(default, str) and not isinstance(value, str):
+    keeps_bool = _is_tristate(default) and isinstance(value, bool)
+    if isinstance(default, str) and not isinstance(value, str) and not keeps_bool:
         return raw  # e.g. run_name=2024 stays the text the user typed
     return value
 

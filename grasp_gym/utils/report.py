@@ -147,8 +147,8 @@ def readme_text(runs: dict, energy_md: str | None = None, notes_md: str | None =
     if notes_md:
         lines += [notes_md.strip(), ""]
     lines += [
-             "| config | paper | ours: mean ± std over seeds | ours per seed: grasp success (95 % CI) | lift success | "
-             "episodes | seeds | env steps | training wall-clock | card |",
+             "| config | paper | ours: mean ± std over seeds | ours per seed: grasp success (95 % CI) | "
+             "lift success | episodes | seeds | env steps | training wall-clock | card |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for task in [t for t in PAPER_SUCCESS if t in runs] + sorted(set(runs) - set(PAPER_SUCCESS)):
         task_runs = runs[task]

@@ -36,6 +36,8 @@ class BaseTask(VecEnv):
     def __init__(self, cfg, sim_device: str = "cpu", headless: bool = True) -> None:
         if cfg.env.num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {cfg.env.num_envs}")
+        if cfg.sim.compile_env_step not in ("auto", True, False):
+            raise ValueError(f"sim.compile_env_step must be 'auto', true or false, got {cfg.sim.compile_env_step!r}")
         self.cfg = cfg
         self.headless = headless
         self.device = torch.device(sim_device)
@@ -67,8 +69,11 @@ class BaseTask(VecEnv):
         self._eager_steps = 0
         self._record_failed = False
 
-        if cfg.sim.compile_env_step:
-            # inductor fuses the step's ~500 small torch ops; the warp launches stay opaque (WarpSim._launch)
+        # inductor fuses the step's ~500 small torch ops; the warp launches stay opaque (WarpSim._launch). "auto"
+        # leaves the CPU eager: there compiling takes ~35 s on 2 cores and was not measured to pay off
+        self.step_compiled = cfg.sim.compile_env_step is True or (
+            cfg.sim.compile_env_step == "auto" and self.device.type == "cuda")
+        if self.step_compiled:
             self._device_step = torch.compile(self._device_step, dynamic=False)
         self._init_buffers()
         # what the ending episodes achieved, copied before the reset clears it (valid where dones; evaluation reads

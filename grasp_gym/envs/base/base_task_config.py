@@ -25,7 +25,9 @@ class BaseTaskCfg(BaseConfig):
         # of random extreme actions peaked at 69
         use_cuda_graph = True  # capture the decimated physics step as one CUDA graph
         capture_env_step = True  # record the whole env.step as CUDA graphs (needs use_cuda_graph; CUDA only)
-        compile_env_step = False  # torch.compile the step's torch ops into fused kernels (first step compiles)
+        # torch.compile the step's torch ops into fused kernels (the first step compiles); "auto": on CUDA only, where
+        # it took the recorded step from 3.11 to 2.60 ms at 8192 envs on an H100 (docs/performance.md)
+        compile_env_step = "auto"
         gravity = [0.0, 0.0, -9.81]  # m/s^2
         overflow_check_interval = 100  # env steps between contact-capacity checks (one host sync each)
 
