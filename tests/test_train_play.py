@@ -268,6 +268,20 @@ def test_evaluate_counts_each_episode_once_and_reads_flags_before_reset():
     json.dumps(result)  # JSON-serializable as returned
 
 
+def test_evaluate_splits_the_return_into_its_reward_terms():
+    env = make_cpu_env(4, TASK, **{"env.episode_length_s": 0.1})  # 5 decisions per episode
+    zeros = torch.zeros(env.num_envs, env.num_actions)
+    for _ in range(3):  # half an episode before the evaluation: its reset must not carry these sums over
+        env.step(zeros)
+    result = evaluate_policy(env, lambda obs: zeros, num_episodes=8, progress=False)
+    terms = {k[len("mean_return_"):]: v for k, v in result.items() if k.startswith("mean_return_")}
+    assert set(terms) == set(env.reward_scales)  # prox_align, grip_geom, task, pose, pose_penalty
+    # the reward is the sum of its terms (only_positive_rewards is off), so the term returns add up to the return
+    assert sum(terms.values()) == pytest.approx(result["mean_return"], rel=1e-5)
+    assert terms["task"] == 0.0  # nothing is grasped: the gripper starts about 0.5 m from the cube (d_mid)
+    assert terms["prox_align"] > 0.0 and terms["pose_penalty"] <= 0.0  # 1 - tanh(.) > 0; the penalty is minus a norm
+
+
 # ------------------------------------------------------------------------------------------------ bad input
 BAD_INPUT = [
     ("train.py", ["--task", "no_such_task"], r"unknown task 'no_such_task'; registered tasks: .*franka_grasp_snn"),

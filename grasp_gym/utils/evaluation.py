@@ -47,7 +47,8 @@ def evaluate_policy(env, policy, num_episodes: int, progress: bool = True) -> di
     Success flags are the env's per-env values at the step where dones is True, read from extras["final"]
     (a dict of per-env tensors the env fills before it clears them on reset): every bool "<x>_success" becomes
     <x>_rate / <x>_ci (Wilson 95 %), "time_to_<x>" (decisions, -1 = never) becomes mean_time_to_<x>_s over the
-    episodes where it happened. Returns a JSON-serializable dict.
+    episodes where it happened, and "return_<term>" (a reward term's episode sum) becomes mean_return_<term>.
+    Returns a JSON-serializable dict.
     """
     if int(num_episodes) < 1:
         raise ValueError(f"num_episodes must be a positive integer, got {num_episodes}")
@@ -87,6 +88,9 @@ def evaluate_policy(env, policy, num_episodes: int, progress: bool = True) -> di
                 if value.dtype == torch.bool:
                     flag_sums.setdefault(name, torch.zeros((), device=dev))
                     flag_sums[name] += (value & take).float().sum()
+                elif name.startswith("return_"):
+                    acc = sums.setdefault(f"mean_{name}", torch.zeros((), device=dev))
+                    acc += (value * takef).sum()
                 elif name.startswith("time_to_"):
                     hit = take & (value >= 0)
                     acc = time_sums.setdefault(name, [torch.zeros((), device=dev), torch.zeros((), device=dev)])
@@ -116,6 +120,8 @@ def _summary(env, episodes: int, sums: dict, flag_sums: dict, time_sums: dict, s
         "std_return": math.sqrt(var),
         "terminated": int(round(float(sums["terminated"]))),  # ended before the time-out (e.g. cube fell)
     }
+    for key in sorted(k for k in sums if k.startswith("mean_return_")):  # the return, term by term
+        out[key] = float(sums[key]) / episodes
     for name, total in flag_sums.items():
         k, key = int(round(float(total))), _rate_name(name)
         out[f"{key}_successes"] = k
@@ -136,6 +142,8 @@ def format_table(result: dict) -> str:
         rows.append((f"{key} success rate", f"{100 * result[f'{key}_rate']:6.2f} %   "
                                             f"[95 % CI {100 * lo:6.2f} – {100 * hi:6.2f} %]"))
     rows.append(("mean episode return", f"{result['mean_return']:.3f} ± {result['std_return']:.3f} (std)"))
+    for key in sorted(k for k in result if k.startswith("mean_return_")):
+        rows.append((f"  of it {key[len('mean_return_'):]}", f"{result[key]:.3f}"))
     for key in sorted(k for k in result if k.startswith("mean_time_to_")):
         value = result[key]
         label = key[len("mean_"): -len("_s")].replace("_", " ")

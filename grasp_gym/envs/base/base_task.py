@@ -87,6 +87,9 @@ class BaseTask(VecEnv):
         self.episode_stats = EpisodeStats(
             list(self.reward_scales) + self._episode_metric_names(), n, dev, cfg.env.log_interval
         )
+        final = self.step_extras.setdefault("final", {})
+        for i, name in enumerate(self.reward_scales):  # each term's sum over the ending episodes (evaluation)
+            final[f"return_{name}"] = self.episode_stats.finished[i]
         self.reset()
         self.num_obs = self.obs_buf["policy"].shape[1]
         if cfg.env.num_observations is not None and self.num_obs != cfg.env.num_observations:
@@ -127,7 +130,9 @@ class BaseTask(VecEnv):
     @torch.inference_mode()
     def reset(self) -> TensorDict:
         """Reset every world and return the observations."""
-        self.reset_envs(torch.ones(self.num_envs, dtype=torch.bool, device=self.device))
+        everyone = torch.ones(self.num_envs, dtype=torch.bool, device=self.device)
+        self.reset_envs(everyone)
+        self.episode_stats.discard(everyone)
         self._compute_derived()
         self.obs_buf = self.compute_observations()
         self.extras = dict(self.step_extras)
@@ -222,6 +227,7 @@ class BaseTask(VecEnv):
         mask = torch.zeros(self.num_envs, dtype=torch.bool, device=self.device)
         mask[env_ids] = True
         self.reset_envs(mask)
+        self.episode_stats.discard(mask)
 
     @torch.inference_mode()
     def reset_envs(self, mask: torch.Tensor) -> None:

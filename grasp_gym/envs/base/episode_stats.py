@@ -13,6 +13,9 @@ class EpisodeStats:
         # one row per name: the end-of-episode bookkeeping is a few whole-matrix ops, not a few per name
         self._running = torch.zeros(len(self.names), num_envs, device=device)
         self.running = {k: self._running[i] for i, k in enumerate(self.names)}  # row views
+        # the sums of the episode each env finished last, kept past the reset that clears _running (evaluation
+        # reads them where dones): a buffer written in place, like everything a recorded step touches
+        self.finished = torch.zeros_like(self._running)
         self._window = torch.zeros(len(self.names), device=device)
         self._last = torch.zeros(len(self.names), device=device)
         self.window_episodes = torch.zeros((), device=device)
@@ -28,12 +31,17 @@ class EpisodeStats:
             torch.maximum(self.running[name], value.float(), out=self.running[name])
 
     def finish(self, done: torch.Tensor, nonfinite: torch.Tensor) -> None:
-        """Move the episodes ending now (done mask) into the window and clear their running values."""
+        """Move the episodes ending now (done mask) into the window and `finished`, and clear their running values."""
+        torch.where(done, self._running, self.finished, out=self.finished)
         d = done.float()
         self._window += self._running @ d
         self._running.mul_(1.0 - d)
         self.window_episodes += d.sum()
         self.window_nonfinite += nonfinite.float().sum()
+
+    def discard(self, mask: torch.Tensor) -> None:
+        """Drop the running values of the envs in mask (episodes restarted outside a step: reset(), reset_idx())."""
+        self._running.masked_fill_(mask, 0.0)
 
     def log_dict(self, step: int, step_log) -> dict:
         """Every log_interval steps: window means (last value where no episode ended) plus step_log()."""
