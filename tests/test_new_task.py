@@ -86,7 +86,8 @@ def test_scripted_reach_gets_there_and_counts_as_success(reach_env):
     assert torch.all((env.time_to_reach >= env.cfg.success.hold_steps) & (env.time_to_reach < 80))
     env.reset()  # the outcome is handed to evaluation (extras["final"]) before it is cleared
     final = env.extras["final"]
-    assert sorted(final) == ["reach_success", "time_to_reach"] and final["reach_success"].all()
+    # the task's outcome, and the reward term's episode sum that the base class adds for every term
+    assert sorted(final) == ["reach_success", "return_reach", "time_to_reach"] and final["reach_success"].all()
     assert not env.reach_success.any() and torch.all(env.time_to_reach == -1)
 
 
