@@ -21,6 +21,7 @@ def _load_policy(task: str, load_run, checkpoint: int, num_envs: int, device: st
     root = os.path.join(log_root(), train_cfg.runner.experiment_name)
     path = get_load_path(root, -1 if load_run is None else load_run, checkpoint)
     env_cfg.env.num_envs = num_envs
+    env_cfg.sim.compile_env_step = False  # a few hundred decisions do not repay ~25 s of compiling the step
     env = task_registry.get_task_class(task)(cfg=env_cfg, sim_device=device)
     args = get_args(argv=["--task", task, "--sim_device", device, "--rl_device", device])
     runner, _ = task_registry.make_alg_runner(env, task, args=args, train_cfg=train_cfg, log_root=None)

@@ -94,6 +94,9 @@ def play(args) -> dict:
         args.num_envs = args.episodes
     if args.num_envs is None:
         env_cfg.env.num_envs = min(PLAY_NUM_ENVS, args.episodes)
+    # an evaluation steps a few thousand times at most: ~0.5 ms saved a step does not repay ~25 s of compiling the
+    # step on a fresh GPU (docs/performance.md); --set sim.compile_env_step=true still asks for it
+    env_cfg.sim.compile_env_step = False
     env, env_cfg = task_registry.make_env(name=args.task, args=args, env_cfg=env_cfg)
     if args.video:
         if args.video_envs > env.num_envs:
