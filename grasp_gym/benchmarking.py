@@ -371,9 +371,11 @@ def markdown_report(results: dict) -> str:
             g = r["graph_agreement"]
             lines.append(f"- {r['num_envs']} envs, recorded vs eager step over {g['steps']} steps (same seed and "
                          f"actions; recorded: {g['recorded']}): max |obs diff| first 10 steps "
-                         f"{g['eager_vs_graph_obs_max_diff_10']:.2e} (eager vs eager {g['eager_vs_eager_obs_max_diff_10']:.2e}), "
+                         f"{g['eager_vs_graph_obs_max_diff_10']:.2e} "
+                         f"(eager vs eager {g['eager_vs_eager_obs_max_diff_10']:.2e}), "
                          f"all steps {g['eager_vs_graph_obs_max_diff']:.2e} ({g['eager_vs_eager_obs_max_diff']:.2e}), "
-                         f"done mismatches {g['eager_vs_graph_done_mismatches']} ({g['eager_vs_eager_done_mismatches']})")
+                         f"done mismatches {g['eager_vs_graph_done_mismatches']} "
+                         f"({g['eager_vs_eager_done_mismatches']})")
         if "step_parts_ms" in r:
             parts = ", ".join(f"{k} {v:.3f}" for k, v in r["step_parts_ms"].items())
             lines.append(f"- {r['num_envs']} envs, ms of each part of env.step run alone: {parts}")
@@ -386,7 +388,8 @@ def markdown_report(results: dict) -> str:
                 g = u["graphed_vs_eager"]
                 lines.append(f"- {r['num_envs']} envs, GraphedPPO update {u['update_ms_graphed']:.1f} ms (mini-batch "
                              f"step recorded: {g['recorded']}); recorded vs eager from one state: max |param diff| "
-                             f"{g['max_param_diff']:.2e} (the update's own largest change {g['max_param_change']:.2e}), "
+                             f"{g['max_param_diff']:.2e} "
+                             f"(the update's own largest change {g['max_param_change']:.2e}), "
                              f"max relative loss diff {g['max_loss_rel_diff']:.2e}")
         if "soak" in r:
             s = r["soak"]

@@ -1,4 +1,7 @@
-"""scripts/benchmark.py in CI size on the CPU: it runs every section and writes a valid JSON + Markdown (no timing asserted)."""
+"""scripts/benchmark.py in CI size on the CPU.
+
+It runs every section and writes a valid JSON + Markdown; no timing is asserted.
+"""
 import datetime
 import json
 import os

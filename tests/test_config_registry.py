@@ -295,7 +295,8 @@ def test_runner_dict_matches_rsl_rl():
     # keys OnPolicyRunner / Logger / construct_algorithm read
     for key in ("num_steps_per_env", "save_interval", "obs_groups", "logger", "check_for_nan", "torch_compile_mode"):
         assert key in d
-    ppo_params = set(inspect.signature(PPO.__init__).parameters) | set(inspect.signature(GraphedPPO.__init__).parameters)
+    ppo_params = set(inspect.signature(PPO.__init__).parameters)
+    ppo_params |= set(inspect.signature(GraphedPPO.__init__).parameters)
     ppo_params -= {"self", "actor", "critic", "storage", "device", "kwargs"}
     alg = dict(d["algorithm"])
     assert resolve_callable(alg.pop("class_name")) is GraphedPPO and set(alg) <= ppo_params

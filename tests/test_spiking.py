@@ -178,7 +178,8 @@ def test_ppo_update_changes_spiking_actor_and_critic(encoder):
     cfg = _train_cfg(encoder)
     alg = PPO.construct_algorithm(env.get_observations(), env, cfg, "cpu")
     assert isinstance(alg.actor, SpikingModel) and isinstance(alg.critic, SpikingModel)
-    before = {name: [p.detach().clone() for p in m.mlp.parameters()] for name, m in (("a", alg.actor), ("c", alg.critic))}
+    models = (("a", alg.actor), ("c", alg.critic))
+    before = {name: [p.detach().clone() for p in m.mlp.parameters()] for name, m in models}
     losses = _rollout_and_update(alg, env, cfg["num_steps_per_env"])
     assert all(math.isfinite(v) for v in losses.values()), losses
     for name, model in (("a", alg.actor), ("c", alg.critic)):

@@ -1,4 +1,7 @@
-"""scripts/train.py and scripts/play.py end to end on the CPU: run folder, resume, success table, MP4, exports, errors."""
+"""scripts/train.py and scripts/play.py end to end on the CPU.
+
+Covers the run folder, resume, success table, MP4, exports and errors.
+"""
 import json
 import math
 import os

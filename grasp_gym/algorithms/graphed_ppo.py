@@ -135,8 +135,8 @@ class GraphedPPO(PPO):
                 lr.copy_(torch.where(kl_mean > self.desired_kl * 2.0, lowered, torch.where(grow, raised, lr)))
         advantages = torch.squeeze(b["advantages"])
         ratio = torch.exp(log_prob - torch.squeeze(b["old_log_prob"]))
-        surrogate_loss = torch.max(-advantages * ratio,
-                                   -advantages * torch.clamp(ratio, 1.0 - self.clip_param, 1.0 + self.clip_param)).mean()
+        clipped_ratio = torch.clamp(ratio, 1.0 - self.clip_param, 1.0 + self.clip_param)
+        surrogate_loss = torch.max(-advantages * ratio, -advantages * clipped_ratio).mean()
         if self.use_clipped_value_loss:
             clipped = b["values"] + (values - b["values"]).clamp(-self.clip_param, self.clip_param)
             value_loss = torch.max((values - b["returns"]).pow(2), (clipped - b["returns"]).pow(2)).mean()

@@ -87,7 +87,10 @@ class SpikingModel(MLPModel):
             input_gain=input_gain,
             compile=compile,
         )
-        if self.distribution is not None and type(self.distribution).init_mlp_weights is not Distribution.init_mlp_weights:
+        own_init = self.distribution is not None and (
+            type(self.distribution).init_mlp_weights is not Distribution.init_mlp_weights
+        )
+        if own_init:
             self.distribution.init_mlp_weights(self.mlp)
             # The hook sets output biases as if they were the output; divide by the N-LIF gain so they still are
             with torch.no_grad():

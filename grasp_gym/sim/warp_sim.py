@@ -50,7 +50,8 @@ class WarpSim:
         self.decimation = sim_cfg.decimation
         self.nconmax, self.njmax = sim_cfg.nconmax, sim_cfg.njmax
         self.torch_device = torch.device(device)
-        self.wp_device = wp.get_device("cpu" if self.torch_device.type == "cpu" else f"cuda:{self.torch_device.index or 0}")
+        cpu = self.torch_device.type == "cpu"
+        self.wp_device = wp.get_device("cpu" if cpu else f"cuda:{self.torch_device.index or 0}")
         self.is_cuda = self.wp_device.is_cuda
         with wp.ScopedDevice(self.wp_device):
             self.model = mjw.put_model(mjm)

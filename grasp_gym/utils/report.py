@@ -141,7 +141,8 @@ def _fmt_time(row) -> str:
 def readme_text(runs: dict, energy_md: str | None = None, notes_md: str | None = None) -> str:
     """results/README.md: paper vs ours, time to thresholds, provenance of every number (notes.md, if any, first)."""
     lines = ["# Results: the paper's 2×2 experiment on our stack", "",
-             "Every number here is read from `runs/*/` beside this page (written by `scripts/experiment.py`; each run's "
+             "Every number here is read from `runs/*/` beside this page (written by `scripts/experiment.py`; "
+             "each run's "
              "`train_cfg.yaml`, `env_cfg.yaml` and `meta.json` hold its settings); regenerate this page with "
              "`python scripts/experiment.py report --results_dir <this folder>`.", ""]
     if notes_md:
@@ -154,8 +155,10 @@ def readme_text(runs: dict, energy_md: str | None = None, notes_md: str | None =
         task_runs = runs[task]
         evals = [r["eval"] for r in task_runs if r["eval"]]
         if evals:
-            rates = ", ".join(f"{100 * e['grasp_rate']:.1f} % ({100 * e['grasp_ci'][0]:.1f}–{100 * e['grasp_ci'][1]:.1f})"
-                              for e in evals)
+            rates = ", ".join(
+                f"{100 * e['grasp_rate']:.1f} % ({100 * e['grasp_ci'][0]:.1f}–{100 * e['grasp_ci'][1]:.1f})"
+                for e in evals
+            )
             lifts = ", ".join(f"{100 * e['lift_rate']:.1f} %" for e in evals)
             episodes = ", ".join(str(e["episodes"]) for e in evals)
             spread = _mean_std([e["grasp_rate"] for e in evals])

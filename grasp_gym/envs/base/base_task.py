@@ -259,7 +259,9 @@ class BaseTask(VecEnv):
         for name in self.reward_scales:
             fn = getattr(self, f"_reward_{name}", None)
             if fn is None:
-                raise AttributeError(f"rewards.scales.{name} is non-zero but {type(self).__name__} has no _reward_{name}")
+                raise AttributeError(
+                    f"rewards.scales.{name} is non-zero but {type(self).__name__} has no _reward_{name}"
+                )
             self.reward_functions[name] = fn
 
     # ------------------------------------------------------------------ checkpoint state
