@@ -147,8 +147,8 @@ def test_only_grasp_contact_pairs(model):
     for g1, g2 in itertools.combinations(range(model.ngeom), 2):
         if model.geom_bodyid[g1] == model.geom_bodyid[g2]:
             continue
-        type1, type2 = model.geom_contype, model.geom_conaffinity
-        if (type1[g1] & type2[g2]) or (type1[g2] & type2[g1]):
+        contype, affinity = model.geom_contype, model.geom_conaffinity
+        if (contype[g1] & affinity[g2]) or (contype[g2] & affinity[g1]):
             possible.add(frozenset((_geom_name(model, g1), _geom_name(model, g2))))
     expected = {frozenset((g, o)) for g in GRIPPER_GEOMS for o in ("cube_geom", "table")}
     expected.add(frozenset(("cube_geom", "table")))

@@ -182,7 +182,7 @@ def test_ppo_update_changes_spiking_actor_and_critic(encoder):
     before = {name: [p.detach().clone() for p in m.mlp.parameters()] for name, m in models}
     losses = _rollout_and_update(alg, env, cfg["num_steps_per_env"])
     assert all(math.isfinite(v) for v in losses.values()), losses
-    for name, model in (("a", alg.actor), ("c", alg.critic)):
+    for name, model in models:
         after = list(model.mlp.parameters())
         assert all(not torch.equal(b, a) for b, a in zip(before[name], after)), name
         assert model.obs_normalizer.count > 0  # normalization statistics were updated as in MLPModel
