@@ -139,6 +139,41 @@ def test_cube_off_the_table_terminates_the_episode(grasp_env):
     assert int(dones.sum()) == 1
 
 
+def test_fall_bootstrap_passes_the_fall_as_a_time_out_and_evaluation_still_counts_it(grasp_env):
+    from grasp_gym.utils.evaluation import evaluate_policy
+
+    env, zeros = grasp_env, torch.zeros(8, 7)
+    c = env.cube_qadr
+
+    def knock_off(world):
+        qpos = env.sim.qpos.clone()
+        qpos[world, c : c + 3] = torch.tensor([1.2, 0.0, -0.3])  # beyond the table's far edge, below its top
+        env.sim.set_state(qpos)
+
+    env.cfg.env.fall_bootstrap = True
+    try:
+        env.reset()
+        env.step(zeros)
+        knock_off(3)
+        _, _, dones, extras = env.step(zeros)
+        assert dones[3] and extras["time_outs"][3]
+        assert int(dones.sum()) == 1 and int(extras["time_outs"].sum()) == 1
+        calls = []
+
+        def policy(obs):
+            calls.append(None)
+            if len(calls) == 3:
+                knock_off(5)
+            return zeros
+
+        # one episode per world: world 5 ends after 3 decisions, the other seven at the time-out
+        result = evaluate_policy(env, policy, num_episodes=8, progress=False)
+        assert result["terminated"] == 1 and result["steps"] == env.max_episode_length
+    finally:
+        env.cfg.env.fall_bootstrap = False
+        env.reset()
+
+
 def test_joint_mode_moves_the_commanded_joint():
     from conftest import make_cpu_env
 

@@ -56,6 +56,7 @@ def evaluate_policy(env, policy, num_episodes: int, progress: bool = True) -> di
     quota = episode_quotas(num_episodes, n, dev)
     count = torch.zeros(n, dtype=torch.long, device=dev)
     ret = torch.zeros(n, device=dev)
+    length = torch.zeros(n, dtype=torch.long, device=dev)  # decisions of each world's running episode
     sums = {"return": torch.zeros((), device=dev), "return_sq": torch.zeros((), device=dev),
             "terminated": torch.zeros((), device=dev)}
     flag_sums: dict[str, torch.Tensor] = {}
@@ -81,9 +82,10 @@ def evaluate_policy(env, policy, num_episodes: int, progress: bool = True) -> di
             takef = take.float()
             sums["return"] += (ret * takef).sum()
             sums["return_sq"] += (ret * ret * takef).sum()
-            time_outs = extras.get("time_outs")
-            if time_outs is not None:
-                sums["terminated"] += (take & ~time_outs.bool()).float().sum()
+            length += 1
+            # counted by length, not by extras["time_outs"]: a task may mark terminations as time-outs to
+            # have PPO bootstrap them (env.fall_bootstrap)
+            sums["terminated"] += (take & (length < env.max_episode_length)).float().sum()
             for name, value in extras.get("final", {}).items():
                 if value.dtype == torch.bool:
                     flag_sums.setdefault(name, torch.zeros((), device=dev))
@@ -98,6 +100,7 @@ def evaluate_policy(env, policy, num_episodes: int, progress: bool = True) -> di
                     acc[1] += hit.float().sum()
             count += done.long()
             ret.masked_fill_(done, 0.0)
+            length.masked_fill_(done, 0)
             if recurrent:
                 policy.reset(dones)
             now = int(torch.minimum(count, quota).sum())  # one host sync per step, for the bar and the stop
