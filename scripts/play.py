@@ -1,7 +1,7 @@
 """Evaluate a trained run: success table with Wilson 95 % intervals, <run>/eval.json, optional MP4 and exports.
 
     python scripts/play.py --task=franka_grasp_snn [--load_run RUN] [--checkpoint IT] [--episodes 1000]
-        [--num_envs N] [--video [--video_envs 1] [--video_steps N]] [--export [jit,onnx]] [--set env.x=...]
+        [--num_envs N] [--video [--video_envs 1] [--video_steps N]] [--export [jit,onnx]] [--geometry] [--set env.x=...]
     python scripts/play.py --task=franka_grasp_snn --load_run RUN --curve   # every checkpoint -> eval_curve.json
 
 Runs are looked up in $GRASP_GYM_LOG_DIR/<experiment_name>/ (default: the repo's logs/), latest run and highest
@@ -27,6 +27,8 @@ PLAY_PARAMETERS = [
     {"name": "--no_progress", "action": "store_true", "default": False, "help": "no progress bars"},
     {"name": "--curve", "action": "store_true", "default": False,
      "help": "evaluate every checkpoint of the run up to the chosen one (oldest first) into <run>/eval_curve.json"},
+    {"name": "--geometry", "action": "store_true", "default": False,
+     "help": "trace one episode's grasp geometry (mean over envs per decision) into <run>/geometry_<checkpoint>.json"},
 ]
 
 
@@ -126,6 +128,16 @@ def play(args) -> dict:
         curve_path = os.path.join(run_dir, "eval_curve.json")
         _write_json(curve_path, {"task": args.task, "episodes_per_point": args.episodes, "points": curve + [result]})
         print(f"[play] wrote {curve_path}")
+
+    if args.geometry:
+        from grasp_gym.utils.geometry_trace import format_trace, trace_geometry
+
+        trace = trace_geometry(env, policy)
+        trace.update({"task": args.task, "checkpoint": path, "device": str(env.device)})
+        print(format_trace(trace))
+        geometry_path = os.path.join(run_dir, f"geometry_{stem}.json")
+        _write_json(geometry_path, trace)
+        print(f"[play] wrote {geometry_path}")
 
     if args.video:
         video_path = os.path.join(run_dir, f"play_{stem}.mp4")

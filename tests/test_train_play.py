@@ -85,7 +85,7 @@ def resumed(log_dir, trained):
 def played(log_dir, resumed):
     """play.py on the latest run with video (2 worlds) and the default exports; returns (process, run folder)."""
     p = run_script("play.py", "--task", TASK, "--num_envs", str(NUM_ENVS), "--episodes", "16", "--set", SHORT,
-                   "--video", "--video_envs", "2", "--export", log_dir=log_dir)
+                   "--video", "--video_envs", "2", "--export", "--geometry", log_dir=log_dir)
     assert p.returncode == 0, p.stderr[-3000:]
     return p, resumed
 
@@ -162,6 +162,16 @@ def test_play_prints_success_table_and_writes_eval_json(played):
         assert result[f"{key}_ci"] == pytest.approx(list(wilson_interval(k, 16)))
     assert result["lift_successes"] <= result["grasp_successes"]  # lifted implies grasped
     assert math.isfinite(result["mean_return"]) and result["episodes_per_s"] > 0
+
+
+def test_play_geometry_traces_the_episode_up_to_its_time_out(played):
+    p, run = played
+    with open(os.path.join(run, "geometry_model_2.json")) as f:
+        trace = json.load(f)
+    # 25-decision episodes: decisions 1..24 are traced, the 25th is the time-out that resets every world
+    assert [r["decision"] for r in trace["rows"]] == list(range(1, 25))
+    assert trace["checkpoint"] == os.path.join(run, "model_2.pt") and trace["num_envs"] == NUM_ENVS
+    assert "| decision | alive | d_mid |" in p.stdout and "| 24 |" in p.stdout
 
 
 def test_play_video_has_one_frame_per_decision(played):
