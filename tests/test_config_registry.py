@@ -380,3 +380,15 @@ def test_make_alg_runner_unwritable_log_root(tmp_path):
     with pytest.raises(FileNotFoundError, match="no runs in"):
         reg.make_alg_runner(env, "fake", args=cpu_args("--resume"), log_root=str(tmp_path / "empty"))
     assert not os.path.exists(tmp_path / "empty")
+
+
+def test_task_registry_imports_first_in_a_fresh_interpreter():
+    import subprocess
+    import sys
+
+    code = ("from grasp_gym.utils.task_registry import task_registry\n"
+            "import grasp_gym.envs\n"
+            "print(task_registry.get_cfgs('franka_grasp_snn')[0].env.num_envs)")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert p.stdout.split() == ["8192"]  # FrankaGraspCfg.env.num_envs

@@ -11,7 +11,6 @@ import yaml
 from rsl_rl.utils import resolve_callable
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
-from grasp_gym.envs.base.base_config import BaseConfig
 from grasp_gym.utils.helpers import (
     _fields,
     _is_section,
@@ -38,6 +37,10 @@ def _own_mutables(cfg) -> None:
 
 def _fresh(cfg):
     """A new config instance from a registered config class or instance."""
+    # imported here: grasp_gym.envs (the package of base_config) imports this module to register its tasks, so a
+    # module-level import would make "from grasp_gym.utils.task_registry import ..." fail as a first import
+    from grasp_gym.envs.base.base_config import BaseConfig
+
     if inspect.isclass(cfg):
         instance = cfg()
         if not isinstance(instance, BaseConfig):
