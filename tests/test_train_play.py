@@ -345,3 +345,31 @@ def test_unwritable_log_dir_fails_with_one_line(tmp_path):
     assert p.returncode == 2 and len(errors) == 1, p.stderr[-2000:]
     assert re.search(r"cannot create log directory \S*not_a_folder/logs/franka_grasp_snn/", errors[0])
     assert blocker.read_text() == "keep me\n" and os.listdir(tmp_path) == ["not_a_folder"]
+
+
+def test_learn_flushes_the_tensorboard_writer_after_its_last_scalar(tmp_path, monkeypatch):
+    """A SummaryWriter writes from a thread and flushes every 10 s; a process that exits right after learn() (the
+    training subprocesses of experiment.py) must not lose the last scalars, so learn() flushes at its end."""
+    from torch.utils.tensorboard import SummaryWriter
+
+    import grasp_gym.envs  # noqa: F401  (registers the tasks)
+    from grasp_gym.utils.helpers import get_args
+    from grasp_gym.utils.run_logs import read_scalars
+    from grasp_gym.utils.task_registry import task_registry
+
+    calls = []
+    for name in ("add_scalar", "flush"):
+        original = getattr(SummaryWriter, name)
+
+        def spy(self, *a, _name=name, _original=original, **k):
+            calls.append(_name)
+            return _original(self, *a, **k)
+
+        monkeypatch.setattr(SummaryWriter, name, spy)
+    args = get_args(argv=["--task", TASK, "--num_envs", "4", "--sim_device", "cpu", "--max_iterations", "2",
+                          "--set", SHORT])
+    env, _ = task_registry.make_env(name=TASK, args=args)
+    runner, _ = task_registry.make_alg_runner(env=env, name=TASK, args=args, log_root=str(tmp_path))
+    runner.learn(num_learning_iterations=2)
+    assert "add_scalar" in calls and calls[-1] == "flush"
+    assert sorted(read_scalars(runner.logger.log_dir)["Perf/collection_time"]) == [0, 1]

@@ -22,6 +22,17 @@ class GraspGymRunner(OnPolicyRunner):
         if not train_cfg["algorithm"].get("rnd_cfg"):
             self.logger = DeviceEpisodeLogger.from_logger(self.logger)
 
+    def learn(self, *args, **kwargs) -> None:
+        """rsl-rl's learn(); then the TensorBoard writer is flushed. rsl-rl stops only its LogWriters (W&B,
+        Neptune), and a SummaryWriter flushes every 10 s, so a process that exits right after learn() could lose
+        the last scalars (scripts/experiment.py reads them from the event files)."""
+        try:
+            super().learn(*args, **kwargs)
+        finally:
+            writer = self.logger.writer
+            if writer is not None and callable(getattr(writer, "flush", None)):
+                writer.flush()
+
     def save(self, path: str, infos: dict | None = None) -> None:
         """Save models, optimizer, iteration and (if the env has state_dict()) the env state to path."""
         infos = dict(infos) if infos else {}
