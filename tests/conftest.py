@@ -15,6 +15,16 @@ def make_cpu_env(num_envs=8, task="franka_grasp_snn", **overrides):
     return cls(cfg=env_cfg, sim_device="cpu", headless=True)
 
 
+def knock_cube_off(env, world: int) -> None:
+    """Put world's cube beyond the table's far edge and below its top: the next step ends its episode (a fall)."""
+    import torch
+
+    c = env.cube_qadr
+    qpos = env.sim.qpos.clone()
+    qpos[world, c : c + 3] = torch.tensor([1.2, 0.0, -0.3], device=qpos.device)
+    env.sim.set_state(qpos)
+
+
 @pytest.fixture(scope="session")
 def grasp_env():
     """franka_grasp_snn with 8 CPU worlds, shared by the env and task tests (they reset what they change)."""

@@ -4,6 +4,7 @@ import math
 
 import pytest
 import torch
+from conftest import knock_cube_off
 
 
 def _geometry_with(env, **fields):
@@ -130,10 +131,7 @@ def test_cube_off_the_table_terminates_the_episode(grasp_env):
     env = grasp_env
     env.reset()
     env.step(torch.zeros(8, 7))
-    c = env.cube_qadr
-    qpos = env.sim.qpos.clone()
-    qpos[3, c : c + 3] = torch.tensor([1.2, 0.0, -0.3])  # beyond the table's far edge, below its top
-    env.sim.set_state(qpos)
+    knock_cube_off(env, 3)
     _, _, dones, extras = env.step(torch.zeros(8, 7))
     assert dones[3] and not extras["time_outs"][3]
     assert int(dones.sum()) == 1
@@ -143,18 +141,11 @@ def test_fall_bootstrap_passes_the_fall_as_a_time_out_and_evaluation_still_count
     from grasp_gym.utils.evaluation import evaluate_policy
 
     env, zeros = grasp_env, torch.zeros(8, 7)
-    c = env.cube_qadr
-
-    def knock_off(world):
-        qpos = env.sim.qpos.clone()
-        qpos[world, c : c + 3] = torch.tensor([1.2, 0.0, -0.3])  # beyond the table's far edge, below its top
-        env.sim.set_state(qpos)
-
     env.cfg.env.fall_bootstrap = True
     try:
         env.reset()
         env.step(zeros)
-        knock_off(3)
+        knock_cube_off(env, 3)
         _, _, dones, extras = env.step(zeros)
         assert dones[3] and extras["time_outs"][3]
         assert int(dones.sum()) == 1 and int(extras["time_outs"].sum()) == 1
@@ -163,7 +154,7 @@ def test_fall_bootstrap_passes_the_fall_as_a_time_out_and_evaluation_still_count
         def policy(obs):
             calls.append(None)
             if len(calls) == 3:
-                knock_off(5)
+                knock_cube_off(env, 5)
             return zeros
 
         # one episode per world: world 5 ends after 3 decisions, the other seven at the time-out

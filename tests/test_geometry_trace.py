@@ -1,13 +1,13 @@
 """play.py --geometry's trace: one episode of grasp geometry, worlds dropping out when their episode ends."""
 import pytest
 import torch
+from conftest import knock_cube_off
 
 from grasp_gym.utils.geometry_trace import GEOMETRY_FIELDS, format_trace, trace_geometry
 
 
 def test_trace_holds_still_worlds_and_drops_a_world_whose_cube_fell(grasp_env):
     env = grasp_env
-    c = env.cube_qadr
     open_wide = torch.zeros(env.num_envs, env.num_actions)
     open_wide[:, -1] = 1.0  # gripper command +1 = fully open: 2 x 0.04 m
     calls = []
@@ -15,9 +15,7 @@ def test_trace_holds_still_worlds_and_drops_a_world_whose_cube_fell(grasp_env):
     def policy(obs):
         calls.append(None)
         if len(calls) == 3:  # before the third decision: knock world 5's cube off the table
-            qpos = env.sim.qpos.clone()
-            qpos[5, c : c + 3] = torch.tensor([1.2, 0.0, -0.3])
-            env.sim.set_state(qpos)
+            knock_cube_off(env, 5)
         return open_wide
 
     try:
