@@ -84,6 +84,20 @@ def test_update_matches_rsl_rl(model, desired_kl):
     assert graphed.storage.step == 0  # storage cleared, as rsl-rl does
 
 
+def test_value_clip_flag_matches_rsl_rl_both_ways():
+    # the task default is use_clipped_value_loss=False, rsl-rl's is True: both branches must match rsl-rl. A large
+    # fixed step moves the values by more than the 0.2 clip within the update, so the branches really differ there
+    value_losses = {}
+    for clipped in (True, False):
+        reference, graphed = _pair(num_learning_epochs=3, num_mini_batches=2, learning_rate=0.05, schedule="fixed",
+                                   use_clipped_value_loss=clipped)
+        ref_losses, losses = _update_both(reference, graphed)
+        assert losses == pytest.approx(ref_losses, rel=1e-5)
+        value_losses[clipped] = losses["value"]
+    # the clipped loss takes the larger of the clipped and plain errors per sample (measured 2.61 against 1.88)
+    assert value_losses[True] > 1.2 * value_losses[False]
+
+
 def test_features_outside_the_step_run_rsl_rl_update():
     # per-mini-batch advantage normalization is not in the graphed step: rsl-rl's own update runs, same result
     reference, graphed = _pair(num_learning_epochs=2, num_mini_batches=2, normalize_advantage_per_mini_batch=True)

@@ -120,7 +120,11 @@ class BaseTaskCfgPPO(BaseConfig):
         class_name = "grasp_gym.algorithms.graphed_ppo:GraphedPPO"
         cuda_graph = True  # GraphedPPO only: False launches the same step eagerly
         value_loss_coef = 1.0
-        use_clipped_value_loss = True
+        # tuned: rsl-rl's default True clips each value update to +-clip_param (0.2) in absolute units, against
+        # values of order 300 here; with it off 9 of 10 seeds over the four configs grasp in >= 90 % of episodes,
+        # against 2 of 12 with it on (H100; results/README.md, and the clipped runs in
+        # results/h100_2026-12-13_value_clip_on/)
+        use_clipped_value_loss = False
         clip_param = 0.2
         entropy_coef = 0.005
         num_learning_epochs = 5
