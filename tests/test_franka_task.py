@@ -137,11 +137,11 @@ def test_cube_off_the_table_terminates_the_episode(grasp_env):
     assert int(dones.sum()) == 1
 
 
-def test_fall_bootstrap_passes_the_fall_as_a_time_out_and_evaluation_still_counts_it(grasp_env):
+def test_bootstrap_terminations_passes_the_fall_as_a_time_out_and_evaluation_still_counts_it(grasp_env):
     from grasp_gym.utils.evaluation import evaluate_policy
 
     env, zeros = grasp_env, torch.zeros(8, 7)
-    env.cfg.env.fall_bootstrap = True
+    env.cfg.env.bootstrap_terminations = True
     try:
         env.reset()
         env.step(zeros)
@@ -161,7 +161,7 @@ def test_fall_bootstrap_passes_the_fall_as_a_time_out_and_evaluation_still_count
         result = evaluate_policy(env, policy, num_episodes=8, progress=False)
         assert result["terminated"] == 1 and result["steps"] == env.max_episode_length
     finally:
-        env.cfg.env.fall_bootstrap = False
+        env.cfg.env.bootstrap_terminations = False
         env.reset()
 
 

@@ -84,7 +84,7 @@ def evaluate_policy(env, policy, num_episodes: int, progress: bool = True) -> di
             sums["return_sq"] += (ret * ret * takef).sum()
             length += 1
             # counted by length, not by extras["time_outs"]: a task may mark terminations as time-outs to
-            # have PPO bootstrap them (env.fall_bootstrap)
+            # have PPO bootstrap them (env.bootstrap_terminations)
             sums["terminated"] += (take & (length < env.max_episode_length)).float().sum()
             for name, value in extras.get("final", {}).items():
                 if value.dtype == torch.bool:

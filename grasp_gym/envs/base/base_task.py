@@ -199,9 +199,13 @@ class BaseTask(VecEnv):
         return step_recording.unexpected_rebinds(self, step_recording.rebound_since(self, snap))
 
     def check_termination(self) -> None:
-        """Time-outs, task terminations and non-finite worlds set reset_buf."""
+        """Time-outs, task terminations and non-finite worlds set reset_buf (env.bootstrap_terminations: the
+        terminations count as time-outs too)."""
+        terminated = self._termination()
         self.time_out_buf = self.episode_length_buf >= self.max_episode_length
-        self.reset_buf = self.time_out_buf | self._termination() | self.nonfinite_buf
+        if self.cfg.env.bootstrap_terminations:
+            self.time_out_buf = self.time_out_buf | terminated
+        self.reset_buf = self.time_out_buf | terminated | self.nonfinite_buf
 
     def compute_reward(self) -> None:
         """Sum of _reward_<name>() x scale x curriculum weight; per-term episode sums are kept."""

@@ -12,6 +12,9 @@ class BaseTaskCfg(BaseConfig):
         episode_length_s = 10.0  # s; max_episode_length = ceil(episode_length_s / (sim.dt * sim.decimation))
         cpu_num_envs = 64  # num_envs used when no CUDA device is present and --num_envs is not given
         log_interval = 24  # env steps between episode-statistics entries in extras["episode"]
+        # True: a task termination (_termination) still ends the episode, but reaches PPO as a time-out
+        # (extras["time_outs"]), so PPO bootstraps the value there instead of counting the rest as zero reward
+        bootstrap_terminations = False
 
     class sim:
         dt = 0.005  # s, physics timestep

@@ -164,8 +164,6 @@ class FrankaGrasp(BaseTask):
         self.grasp_success |= self.grasp_streak >= hold
         self.lift_success |= geo.lifted & (self.grasp_streak >= hold)
         super().check_termination()
-        if self.cfg.env.fall_bootstrap:
-            self.time_out_buf = self.time_out_buf | self._termination()  # extras["time_outs"]: PPO bootstraps
 
     def _episode_outcome(self) -> dict:
         return {"grasp_success": self.grasp_success, "lift_success": self.lift_success,

@@ -18,9 +18,6 @@ class FrankaGraspCfg(BaseTaskCfg):
         num_actions = 7
         episode_length_s = 10.0  # 500 decisions at 50 Hz: the paper's T = 500
         fall_margin = 0.05  # m below the table top: the cube left the table
-        # True: that fall still ends the episode, but PPO bootstraps its value there as at a time-out, so a fall
-        # no longer costs the rest of the episode's (positive) reward; beyond the paper, see results/notes.md
-        fall_bootstrap = False
 
     class sim(BaseTaskCfg.sim):
         dt = 0.01  # s: the model is tuned stable at 5-10 ms (resources/robots/franka/README.md)
