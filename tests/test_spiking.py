@@ -221,3 +221,23 @@ def test_rejects_more_than_one_hidden_layer():
     obs = TensorDict({"policy": torch.randn(8, 5)}, batch_size=[8])
     with pytest.raises(ValueError, match="one entry"):
         SpikingModel(obs, {"actor": ["policy"]}, "actor", 3, hidden_dims=[16, 16])
+
+
+ONNX_CALLS = {  # rsl-rl-lib 5.5.2's runner calls as_onnx(), 5.5.1's as_onnx(verbose)
+    "5.5.2": (lambda model: model.as_onnx(), False),
+    "5.5.1": (lambda model: model.as_onnx(False), False),
+    "keyword": (lambda model: model.as_onnx(verbose=True), True),
+}
+
+
+@pytest.mark.parametrize("call", ONNX_CALLS)
+def test_as_onnx_takes_the_call_of_either_rsl_rl_release(call):
+    export, verbose = ONNX_CALLS[call]
+    obs = TensorDict({"policy": torch.randn(4, 5)}, batch_size=[4])
+    model = SpikingModel(obs, {"actor": ["policy"]}, "actor", 3, hidden_dims=[16],
+                         distribution_cfg={"class_name": "GaussianDistribution"})
+    exportable = export(model)
+    assert exportable.verbose is verbose and exportable.input_names == ["obs"]
+    (dummy,) = exportable.get_dummy_inputs()
+    with torch.no_grad():
+        assert torch.allclose(exportable(dummy), model(TensorDict({"policy": dummy}, batch_size=[1])), atol=1e-6)

@@ -105,8 +105,10 @@ class SpikingModel(MLPModel):
         """Return a TorchScript-able deterministic copy (normalizer → SNN with Heaviside spikes → mean)."""
         return _JitSpikingModel(self)
 
-    def as_onnx(self, verbose: bool) -> nn.Module:
-        """Return an ONNX-exportable deterministic copy with rsl-rl's dummy-input / name interface."""
+    def as_onnx(self, verbose: bool = False) -> nn.Module:
+        """Return an ONNX-exportable deterministic copy with rsl-rl's dummy-input / name interface.
+
+        rsl-rl-lib 5.5.1's runner calls ``as_onnx(verbose)``, 5.5.2's ``as_onnx()``: both forms work."""
         return _OnnxSpikingModel(self, verbose)
 
 
