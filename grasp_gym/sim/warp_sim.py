@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import warnings
+from contextlib import nullcontext
 
 import mujoco
 import mujoco_warp as mjw
@@ -11,7 +12,15 @@ import warp as wp
 
 from grasp_gym.sim.contacts import ContactCapacityError, overflow_message
 
-wp.config.quiet = True
+
+
+def set_warp_verbose(verbose: bool) -> None:
+    """Show (True) or hide (False, the default) warp's info lines: its banner and one "Module ... load" line per
+    compiled or cached kernel module (~40 per run)."""
+    wp.config.log_level = wp.LOG_INFO if verbose else wp.LOG_WARNING
+
+
+set_warp_verbose(False)
 
 _INTEGRATORS = {
     "euler": mujoco.mjtIntegrator.mjINT_EULER,
@@ -69,6 +78,7 @@ class WarpSim:
         self.kinematics_graph = None
         self.reset_graph = None
         self.recorder = None  # a StepGraph while an env step is being recorded: graph launches go to it
+        self._compile_kernels()
         if self.is_cuda and sim_cfg.use_cuda_graph:
             self._capture_graphs()
 
@@ -101,30 +111,35 @@ class WarpSim:
         # reads the fixed mask array, so the launch sequence can be captured once
         mjw.reset_data(self.model, self.data, self._reset_mask_wp)
 
+    def _compile_kernels(self) -> None:
+        """Run the step and reset launch sequences once, then clear the data as make_data left it: warp compiles
+        (or loads from its cache) every kernel here rather than inside the first training iteration, where it
+        took minutes on a fresh machine and made rsl-rl's first ETA several times the run. Kernels must also be
+        compiled before a CUDA graph capture."""
+        with wp.ScopedDevice(self.wp_device), wp.ScopedStream(self._stream) if self.is_cuda else nullcontext():
+            self._physics()
+            self._reset()  # mask all False: compiles the reset kernels, changes nothing
+            mjw.reset_data(self.model, self.data)
+
     def _capture_graphs(self) -> None:
         """Capture the decimated physics step and the kinematics pass as CUDA graphs (fallback: eager)."""
         if not wp.is_mempool_enabled(self.wp_device):
             warnings.warn("warp memory pool is off on this device: CUDA graphs disabled, running eagerly")
             return
         with wp.ScopedDevice(self.wp_device), wp.ScopedStream(self._stream):
-            qpos, qvel = self.qpos.clone(), self.qvel.clone()
-            self._physics()  # compile every kernel outside the capture
-            try:
+            try:  # a capture records the launches without running them: the data stays as it is
                 with wp.ScopedCapture() as cap:
                     self._physics()
                 self.physics_graph = cap.graph
                 with wp.ScopedCapture() as cap:
                     self._kinematics()
                 self.kinematics_graph = cap.graph
-                self._reset()  # mask all False: compiles the reset kernels, changes nothing
                 with wp.ScopedCapture() as cap:
                     self._reset()
                 self.reset_graph = cap.graph
             except Exception as err:  # noqa: BLE001 - any capture failure falls back to eager launches
                 warnings.warn(f"CUDA graph capture failed ({err}); running physics eagerly")
                 self.physics_graph = self.kinematics_graph = self.reset_graph = None
-            self.qpos.copy_(qpos)
-            self.qvel.copy_(qvel)
 
     @property
     def graphs_ready(self) -> bool:
