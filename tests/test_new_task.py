@@ -2,6 +2,9 @@
 import ast
 import os
 import re
+import shutil
+import subprocess
+import sys
 
 import pytest
 import torch
@@ -105,24 +108,33 @@ def test_one_training_iteration_through_the_registry(tmp_path):
     (run,) = os.listdir(tmp_path)
     models = [f for f in os.listdir(tmp_path / run) if re.fullmatch(r"model_\d+\.pt", f)]
     assert models, os.listdir(tmp_path / run)
-    ckpt = torch.load(tmp_path / run / models[0], weights_only=False, map_location="cpu")
+    ckpt = torch.load(tmp_path / run / models[0], weights_only=True, map_location="cpu")
     weights = [v for k, v in ckpt["actor_state_dict"].items() if k.endswith("weight") and v.dim() == 2]
     assert weights[0].shape[1] == 9  # the SNN's input layer sees the 9 policy observations
     assert "reach" in _read(tmp_path / run / "env_cfg.yaml")
 
 
-def _python_blocks(text):
-    """The fenced ```python blocks of a Markdown text, in order."""
-    return re.findall(r"^```python\n(.*?)^```", text, flags=re.S | re.M)
+def _blocks_by_file(text):
+    """The fenced ```python blocks of the walk-through grouped by the `File: <path>` line before them, in order."""
+    out, current = {}, None
+    for marker, block in re.findall(r"^File: `([^`]+)`$|^```python\n(.*?)^```", text, flags=re.S | re.M):
+        if marker:
+            current = marker
+        else:
+            assert current is not None, f"a python block before any File: line:\n{block}"
+            out.setdefault(current, []).append(block)
+    return out
 
 
 def test_the_walkthrough_shows_the_code_of_the_repo():
-    doc, sources = _read(DOC), [_read(p) for p in SOURCES]
-    blocks = _python_blocks(doc)
-    assert len(blocks) >= 5
-    for block in blocks:
-        assert any(block in src for src in sources), f"docs/new_task.md block not in the task's files:\n{block}"
-    shown = "".join(blocks)
+    doc = _read(DOC)
+    by_file = _blocks_by_file(doc)
+    assert sorted(by_file) == sorted(os.path.relpath(p, GRASP_GYM_ROOT_DIR) for p in SOURCES)
+    for path, blocks in by_file.items():
+        source = _read(os.path.join(GRASP_GYM_ROOT_DIR, path))
+        for block in blocks:
+            assert block in source, f"docs/new_task.md block not in {path}:\n{block}"
+    shown = "".join(b for blocks in by_file.values() for b in blocks)
     # every method of the task and every section of its config is shown somewhere in the walk-through
     for path in SOURCES[:2]:
         for node in ast.walk(ast.parse(_read(path))):
@@ -130,6 +142,33 @@ def test_the_walkthrough_shows_the_code_of_the_repo():
                 assert re.search(rf"(def|class) {node.name}\b", shown), f"{node.name} of {path} is not shown"
     assert 'task_registry.register("franka_reach_snn"' in shown
     assert f"python scripts/train.py --task={TASK}" in doc and f"python scripts/play.py --task={TASK}" in doc
+
+
+def test_the_walkthrough_pasted_into_fresh_files_builds_and_trains(tmp_path):
+    """A copy of the package without the example task; the doc's blocks, pasted in order into its files, make a task
+    that scripts/train.py trains for one iteration (the copy, not the installed package, is imported)."""
+    copy = tmp_path / "src"
+    shutil.copytree(os.path.join(GRASP_GYM_ROOT_DIR, "grasp_gym"), copy / "grasp_gym",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    os.symlink(os.path.join(GRASP_GYM_ROOT_DIR, "resources"), copy / "resources")  # the scene files
+    for path in SOURCES[:2]:
+        os.remove(copy / os.path.relpath(path, GRASP_GYM_ROOT_DIR))
+    registry = copy / "grasp_gym" / "envs" / "__init__.py"
+    kept = [line for line in _read(registry).splitlines() if "reach" not in line.lower()]
+    registry.write_text("\n".join(kept) + "\n")
+    for path, blocks in _blocks_by_file(_read(DOC)).items():
+        with open(copy / path, "a") as f:
+            f.write("\n\n".join(blocks))
+    env = dict(os.environ, PYTHONPATH=str(copy), GRASP_GYM_LOG_DIR=str(tmp_path / "logs"))
+    p = subprocess.run([sys.executable, os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "train.py"), f"--task={TASK}",
+                        "--sim_device=cpu", "--num_envs=4", "--max_iterations=1", "--set", "env.episode_length_s=0.3"],
+                       env=env, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-3000:]
+    (run,) = os.listdir(tmp_path / "logs" / TASK)
+    assert os.path.isfile(tmp_path / "logs" / TASK / run / "model_0.pt")
+    where = subprocess.run([sys.executable, "-c", "import grasp_gym.envs.franka.franka_reach as m; print(m.__file__)"],
+                           env=env, cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert where.stdout.strip() == str(copy / "grasp_gym" / "envs" / "franka" / "franka_reach.py")
 
 
 def test_the_example_task_can_be_recorded_as_a_graph(reach_env):
