@@ -1,7 +1,6 @@
 """Activity rates of trained SNN and ANN policies on rollouts, turned into the energy tables of grasp_gym.energy."""
 from __future__ import annotations
 
-import json
 import os
 
 import torch
@@ -10,16 +9,25 @@ from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym import energy as E
 
 
-def _load_policy(task: str, load_run, checkpoint: int, num_envs: int, device: str, want_snn: bool):
-    """(env, actor, checkpoint path) of a task's trained run; clear errors for a missing or wrong checkpoint."""
+def checkpoint_of(task: str, load_run, checkpoint: int) -> str:
+    """Path of a task's trained checkpoint in the log root (load_run None = the latest run)."""
     import grasp_gym.envs  # noqa: F401  (registers the tasks)
-    from grasp_gym.modules.spiking import SpikingModel
-    from grasp_gym.utils.helpers import get_args, get_load_path, log_root
+    from grasp_gym.paths import log_root
+    from grasp_gym.rl.checkpoints import find_checkpoint
     from grasp_gym.utils.task_registry import task_registry
 
+    root = os.path.join(log_root(), task_registry.get_cfgs(task)[1].runner.experiment_name)
+    return find_checkpoint(root, -1 if load_run is None else load_run, checkpoint)
+
+
+def _load_policy(task: str, load_run, checkpoint: int, num_envs: int, device: str, want_snn: bool):
+    """(env, actor, checkpoint path) of a task's trained run; clear errors for a missing or wrong checkpoint."""
+    from grasp_gym.modules.spiking import SpikingModel
+    from grasp_gym.utils.helpers import get_args
+    from grasp_gym.utils.task_registry import task_registry
+
+    path = checkpoint_of(task, load_run, checkpoint)
     env_cfg, train_cfg = task_registry.get_cfgs(task)
-    root = os.path.join(log_root(), train_cfg.runner.experiment_name)
-    path = get_load_path(root, -1 if load_run is None else load_run, checkpoint)
     env_cfg.env.num_envs = num_envs
     env_cfg.sim.compile_env_step = False  # a few hundred decisions do not repay ~25 s of compiling the step
     env = task_registry.get_task_class(task)(cfg=env_cfg, sim_device=device)
@@ -71,7 +79,7 @@ def _shown(path: str) -> str:
 
 
 def measure_trained_pair(args) -> tuple[dict, str]:
-    """Roll out the SNN and ANN runs named by args, write energy.md/json into the SNN run; (dict, markdown)."""
+    """Roll out the SNN and ANN runs named by args; returns the tables as (dict, markdown)."""
     device = args.device or ("cuda:0" if torch.cuda.is_available() else "cpu")
     num_envs = args.num_envs or (8192 if device.startswith("cuda") else 64)
     ann_task = args.ann_task or args.task.replace("_snn", "_ann")
@@ -97,9 +105,4 @@ def measure_trained_pair(args) -> tuple[dict, str]:
     out = {"snn_checkpoint": _shown(snn_path), "ann_checkpoint": _shown(ann_path), "device": device,
            "num_envs": num_envs, "steps": args.steps, "snn_rates": snn_rates, "ann_rates": ann_rates,
            "paper": E.energy_table_dict(paper), "sop": E.energy_table_dict(sop)}
-    run_dir = os.path.dirname(snn_path)
-    with open(os.path.join(run_dir, "energy.md"), "w") as f:
-        f.write(md)
-    with open(os.path.join(run_dir, "energy.json"), "w") as f:
-        json.dump(out, f, indent=2)
     return out, md

@@ -2,8 +2,9 @@
 
 python scripts/benchmark.py                      # CUDA if present: 8192 and 32768 envs
 python scripts/benchmark.py --device cpu         # 8, 64, 256 envs on the CPU
-Writes benchmarks/<card>_<date>.json and .md (the card from torch.cuda.get_device_name() or "cpu"); a second run
-of the same card and day writes <card>_<date>_2.json|md instead of overwriting the first.
+Writes <card>_<date>.json and .md (the card from torch.cuda.get_device_name() or "cpu") under
+$GRASP_GYM_LOG_DIR/benchmarks/ (default: the repo's logs/), or into --out (benchmarks/ to publish); a second run of the
+same card and day writes <card>_<date>_2.json|md instead of overwriting the first.
 """
 import argparse
 import datetime
@@ -17,7 +18,6 @@ import time
 import torch
 
 import grasp_gym.envs  # noqa: F401  (registers the tasks)
-from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.benchmarking import (
     markdown_report,
     measure_env_step,
@@ -30,6 +30,7 @@ from grasp_gym.benchmarking import (
     measure_update,
 )
 from grasp_gym.modules.spiking import benchmark_forward
+from grasp_gym.paths import log_root
 from grasp_gym.utils.task_registry import task_registry
 
 
@@ -48,8 +49,9 @@ def parse_args(argv=None):
     p.add_argument("--soak", type=int, default=None, help="env steps of the soak test (0 = skip)")
     p.add_argument("--graph_steps", type=int, default=None, help="steps of the recorded-vs-eager check")
     p.add_argument("--sections", default=",".join(SECTIONS))
-    p.add_argument("--out_dir", default=os.path.join(GRASP_GYM_ROOT_DIR, "benchmarks"))
+    p.add_argument("--out", default=None, help="folder of the JSON and Markdown (default <log root>/benchmarks)")
     args = p.parse_args(argv)
+    args.out = args.out or os.path.join(log_root(), "benchmarks")
     cuda = args.device.startswith("cuda")
     if cuda and not torch.cuda.is_available():
         p.error(f"--device {args.device} requested but CUDA is not available")
@@ -88,8 +90,8 @@ def main(argv=None) -> int:
     results = {"card": card, "device": args.device, "date": datetime.date.today().isoformat(),
                "task": args.task, "torch": torch.__version__, "sections": sorted(sections),
                "argv": sys.argv[1:] if argv is None else list(argv), "runs": []}
-    os.makedirs(args.out_dir, exist_ok=True)
-    stem = _free_stem(os.path.join(args.out_dir, f"{card.replace(' ', '_')}_{results['date']}"))
+    os.makedirs(args.out, exist_ok=True)
+    stem = _free_stem(os.path.join(args.out, f"{card.replace(' ', '_')}_{results['date']}"))
     for n in args.num_envs:
         row = {"num_envs": n}
         results["runs"].append(row)  # filled section by section and saved after each: a killed run keeps them

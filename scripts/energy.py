@@ -45,6 +45,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--alpha_m", type=float, default=E.ALPHA_M_PJ, help="energy of a multiplication (pJ)")
     p.add_argument("--alpha_a", type=float, default=E.ALPHA_A_PJ, help="energy of an addition (pJ)")
     p.add_argument("--json", metavar="PATH", default=None, help="also write the tables as JSON to PATH")
+    p.add_argument("--out", metavar="DIR", default=None,
+                   help="--task: folder of energy.md/json (default: beside the SNN checkpoint, logs/play/ for a "
+                        "tracked one)")
+    p.add_argument("--force", action="store_true", help="replace files that exist")
     return p
 
 
@@ -86,11 +90,22 @@ def run_paper(args) -> dict:
 
 
 def run_task(args) -> dict:
-    """Measure r, r_mem (SNN) and r_in, r_out (ANN) on rollouts of trained policies; print and save both tables."""
-    from grasp_gym.energy_measure import measure_trained_pair
+    """Measure r, r_mem (SNN) and r_in, r_out (ANN) on rollouts of trained policies; print both tables and write
+    them as energy.md and energy.json beside the SNN checkpoint (or into --out)."""
+    from grasp_gym.energy_measure import checkpoint_of, measure_trained_pair
+    from grasp_gym.paths import outputs_beside, refuse_existing
 
+    folder = outputs_beside(checkpoint_of(args.task, args.load_run, args.checkpoint), args.out)
+    paths = [os.path.join(folder, name) for name in ("energy.md", "energy.json")]
+    refuse_existing(paths, args.force)  # before the roll-outs
     out, md = measure_trained_pair(args)
     print(md)
+    os.makedirs(folder, exist_ok=True)
+    with open(paths[0], "w") as f:
+        f.write(md)
+    with open(paths[1], "w") as f:
+        json.dump(out, f, indent=2)
+    print(f"wrote {paths[0]} and {paths[1]}")
     return out
 
 
@@ -111,8 +126,12 @@ def main(argv=None) -> int:
         if getattr(args, name) is not None and getattr(args, name) < 1:
             parser.error(f"--{name} must be >= 1, got {getattr(args, name)}")
     try:
+        if args.json:
+            from grasp_gym.paths import refuse_existing
+
+            refuse_existing([args.json], args.force)
         out = MODES[mode](args)
-    except (ValueError, FileNotFoundError) as exc:  # bad options, missing or wrong checkpoints
+    except (ValueError, FileNotFoundError, FileExistsError) as exc:  # bad options, missing or wrong checkpoints
         parser.error(str(exc))
     if args.json:
         with open(args.json, "w") as f:

@@ -1,7 +1,10 @@
 """The paper's 2x2 comparison (SNN/ANN x CRL/vanilla): train, evaluate, collect logs, draw, write results/README.md.
 
-python scripts/experiment.py run --seeds 1 2 --max_iterations 300 [--parallel 4]
-python scripts/experiment.py report                 # redraw results/*.png and results/README.md from results/runs/
+python scripts/experiment.py run --seeds 1 2 --max_iterations 300 [--parallel 4] [--out DIR] [--force]
+python scripts/experiment.py report --out DIR       # redraw DIR's figures and README.md from DIR/runs/
+
+A run writes under $GRASP_GYM_LOG_DIR/experiments/<date>_<time>/ (default: the repo's logs/) unless --out names a
+folder (results/<name>/ to publish one); runs already in that folder are replaced only with --force.
 """
 import argparse
 import glob
@@ -15,7 +18,8 @@ import tempfile
 import time
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
-from grasp_gym.utils.helpers import log_root, model_iterations
+from grasp_gym.rl.checkpoints import model_iterations
+from grasp_gym.paths import log_root
 from grasp_gym.utils.report import write_report
 from grasp_gym.utils.run_logs import scalar_rows, write_csv
 
@@ -36,8 +40,10 @@ def parse_args(argv=None):
     run.add_argument("--num_envs", type=int, default=None)
     run.add_argument("--eval_episodes", type=int, default=1000)
     run.add_argument("--set", dest="overrides", action="append", default=[], help="passed to train.py")
-    for q in (run, sub.add_parser("report", help="redraw figures and README from results/runs")):
-        q.add_argument("--results_dir", default=os.path.join(GRASP_GYM_ROOT_DIR, "results"))
+    run.add_argument("--out", default=None, help="results folder (default: a new one under the log root)")
+    run.add_argument("--force", action="store_true", help="replace runs of the same task and seed in --out")
+    report = sub.add_parser("report", help="redraw the figures and README of a results folder from its runs/")
+    report.add_argument("--out", required=True, help="the results folder")
     args = p.parse_args(argv)
     if args.mode == "run":
         if args.parallel < 1 or args.max_iterations < 1 or args.eval_episodes < 1:
@@ -45,6 +51,11 @@ def parse_args(argv=None):
         unknown = sorted(set(args.tasks) - set(_registered_tasks()))
         if unknown:
             p.error(f"unknown tasks {unknown}; registered: {', '.join(_registered_tasks())}")
+        args.out = args.out or os.path.join(log_root(), "experiments", time.strftime("%Y-%m-%d_%H-%M-%S"))
+        taken = [f"{t}_seed{s}" for s in args.seeds for t in args.tasks
+                 if os.path.exists(os.path.join(args.out, "runs", f"{t}_seed{s}"))]
+        if taken and not args.force:
+            p.error(f"{os.path.join(args.out, 'runs', taken[0])} exists: pass --force to replace it, or another --out")
     return args
 
 
@@ -112,7 +123,7 @@ def train_all(args, stamp):
         while jobs and len(running) < args.parallel:
             task, seed = jobs.pop(0)
             run_name = f"exp{stamp}_seed{seed}"
-            log = open(os.path.join(args.results_dir, f"train_{task}_seed{seed}.log"), "w")
+            log = open(os.path.join(args.out, f"train_{task}_seed{seed}.log"), "w")
             # SIGINT at the default even where this script runs in the background (a shell hands it down ignored):
             # max_seconds stops a run with it
             proc = subprocess.Popen(_train_command(args, task, seed, run_name), stdout=log, stderr=subprocess.STDOUT,
@@ -144,7 +155,7 @@ def collect(args, task, seed, run_name):
     models = model_iterations(run_dir)
     if not models:
         raise FileNotFoundError(f"{run_dir} has no checkpoint")
-    out = os.path.join(args.results_dir, "runs", f"{task}_seed{seed}")
+    out = os.path.join(args.out, "runs", f"{task}_seed{seed}")
     os.makedirs(out, exist_ok=True)
     import yaml
 
@@ -180,8 +191,9 @@ def evaluate_all(args, collected: dict, concurrent: int) -> dict:
             if proc.wait() != 0:
                 print(f"[experiment] {task} seed {seed}: evaluation exited {proc.returncode}", file=sys.stderr)
                 continue
-            for name in ("eval.json", "eval_curve.json"):
-                shutil.copy(os.path.join(run_dir, name), os.path.join(out, name))
+            stem = f"{os.path.splitext(checkpoint)[0]}_{args.eval_episodes}ep"  # play.py's file names
+            for source, name in ((f"eval_{stem}.json", "eval.json"), (f"eval_curve_{stem}.json", "eval_curve.json")):
+                shutil.copy(os.path.join(run_dir, source), os.path.join(out, name))
             meta = {"task": task, "seed": seed, "run_dir": os.path.relpath(run_dir, GRASP_GYM_ROOT_DIR), "card": card,
                     "git_commit": _git_commit(),
                     "checkpoint": checkpoint, "concurrent_runs": concurrent,
@@ -210,14 +222,12 @@ def measure_energy(args, run_dirs: dict) -> None:
         return
     snn, ann = run_dirs[("franka_grasp_snn", seeds[0])], run_dirs[("franka_grasp_ann", seeds[0])]
     cmd = [sys.executable, os.path.join(SCRIPTS, "energy.py"), "--task=franka_grasp_snn", f"--load_run={snn}",
-           f"--ann_load_run={ann}", f"--json={os.path.join(args.results_dir, 'energy.json')}"]
+           f"--ann_load_run={ann}", f"--out={args.out}"] + (["--force"] if args.force else [])
     subprocess.run(cmd, check=True)
-    shutil.copy(os.path.join(snn, "energy.md"), os.path.join(args.results_dir, "energy.md"))
 
 
 def main(argv=None) -> int:
     args = parse_args(argv)
-    os.makedirs(args.results_dir, exist_ok=True)
     if args.mode == "run":
         stamp = time.strftime("%m%d%H%M")
         try:
@@ -225,6 +235,8 @@ def main(argv=None) -> int:
         except RuntimeError as err:
             print(f"error: {err}", file=sys.stderr)
             return 1
+        os.makedirs(args.out, exist_ok=True)
+        print(f"[experiment] results go to {args.out}")
         done, concurrent = train_all(args, stamp)
         collected = {}
         for task, seed, run_name, code, _ in done:
@@ -238,7 +250,7 @@ def main(argv=None) -> int:
         except subprocess.CalledProcessError as err:
             print(f"[experiment] energy: {err}", file=sys.stderr)
     try:
-        print(f"[experiment] wrote {write_report(args.results_dir)}")
+        print(f"[experiment] wrote {write_report(args.out)}")
     except FileNotFoundError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -1,50 +1,85 @@
-"""Evaluate a trained run: success table with Wilson 95 % intervals, <run>/eval.json, optional MP4 and exports.
+"""Evaluate a trained policy: success table with Wilson 95 % intervals, a JSON per evaluation, optional MP4 and exports.
 
-    python scripts/play.py --task=franka_grasp_snn [--load_run RUN] [--checkpoint IT] [--episodes 1000]
-        [--num_envs N] [--video [--video_envs 1] [--video_steps N]] [--export [jit,onnx]] [--geometry] [--set env.x=...]
-    python scripts/play.py --task=franka_grasp_snn --load_run RUN --curve   # every checkpoint -> eval_curve.json
+    python scripts/play.py --task=franka_grasp_snn [--load_run RUN] [--checkpoint IT] [--episodes N]
+    python scripts/play.py --task=franka_grasp_snn --checkpoint_path pretrained/franka_grasp_snn/model.pt
+        [--num_envs N] [--video [--video_envs 1] [--video_steps N]] [--export [jit,onnx,nir]] [--geometry]
+        [--no_eval] [--out DIR] [--force] [--set env.x=...]
+    python scripts/play.py --task=franka_grasp_snn --load_run RUN --curve   # every checkpoint of the run
 
-Runs are looked up in $GRASP_GYM_LOG_DIR/<experiment_name>/ (default: the repo's logs/), latest run and highest
-checkpoint unless named. The policy acts deterministically (the actor's mean action).
+Runs are looked up in $GRASP_GYM_LOG_DIR/<experiment_name>/ (default: the repo's logs/): the run whose last
+checkpoint is newest and its highest checkpoint, unless named. The policy acts deterministically (the actor's mean
+action). Outputs go beside the checkpoint (a checkpoint in a tracked folder of the repo, such as pretrained/: under
+logs/play/ instead), or into --out; a file that exists is replaced only with --force.
 """
 import json
 import os
 import sys
 
+from grasp_gym.rl.checkpoints import find_checkpoint
 from grasp_gym.utils.export import DEFAULT_FORMATS, parse_formats
-from grasp_gym.utils.helpers import _positive_int, get_args, get_load_path, log_root, update_cfg_from_args
+from grasp_gym.paths import log_root, outputs_beside, refuse_existing
+from grasp_gym.utils.helpers import _positive_int, get_args, update_cfg_from_args
 from grasp_gym.utils.video import select_gl_backend
 
+PLAY_EPISODES = 1000  # episodes evaluated on a GPU; on the CPU one per env (env.cpu_num_envs), under a minute
 PLAY_NUM_ENVS = 1000  # worlds on a GPU; on the CPU the task's env.cpu_num_envs caps it (see update_cfg_from_args)
 
 PLAY_PARAMETERS = [
-    {"name": "--episodes", "type": _positive_int, "default": 1000, "help": "episodes to evaluate (default 1000)"},
-    {"name": "--video", "action": "store_true", "default": False, "help": "write an MP4 into the run folder"},
+    {"name": "--episodes", "type": _positive_int, "default": None,
+     "help": f"episodes to evaluate (default {PLAY_EPISODES} on a GPU, one per env on the CPU)"},
+    {"name": "--no_eval", "action": "store_true", "default": False,
+     "help": "skip the evaluation (e.g. only --export or --video)"},
+    {"name": "--video", "action": "store_true", "default": False, "help": "write an MP4 of the policy"},
     {"name": "--video_envs", "type": _positive_int, "default": 1, "help": "worlds shown in the video, tiled"},
     {"name": "--video_steps", "type": _positive_int, "default": None, "help": "decisions filmed (default 1 episode)"},
     {"name": "--export", "nargs": "?", "const": DEFAULT_FORMATS, "default": None, "metavar": "FORMATS",
-     "help": f"export the actor into <run>/exported/ (comma list, default {DEFAULT_FORMATS})"},
+     "help": f"export the actor into exported/<checkpoint>/ (comma list, default {DEFAULT_FORMATS})"},
     {"name": "--no_progress", "action": "store_true", "default": False, "help": "no progress bars"},
     {"name": "--curve", "action": "store_true", "default": False,
-     "help": "evaluate every checkpoint of the run up to the chosen one (oldest first) into <run>/eval_curve.json"},
+     "help": "evaluate every checkpoint of the run up to the chosen one (oldest first) too"},
     {"name": "--geometry", "action": "store_true", "default": False,
-     "help": "trace one episode's grasp geometry (mean over envs per decision) into <run>/geometry_<checkpoint>.json"},
+     "help": "trace one episode's grasp geometry (mean over envs per decision)"},
+    {"name": "--out", "type": str, "default": None, "metavar": "DIR",
+     "help": "folder for every output (default: beside the checkpoint, or logs/play/ for a tracked one)"},
+    {"name": "--force", "action": "store_true", "default": False, "help": "replace outputs that exist"},
 ]
 
 
 def resolve_checkpoint(args, train_cfg) -> str:
-    """Path of the checkpoint to play (FileNotFoundError saying where it looked)."""
-    runner = train_cfg.runner
-    root = os.path.join(log_root(), runner.experiment_name)
+    """Path of the checkpoint to play: --checkpoint_path, else found in the log root (FileNotFoundError saying where
+    it looked)."""
+    if args.checkpoint_path:
+        if not os.path.isfile(args.checkpoint_path):
+            raise FileNotFoundError(f"--checkpoint_path {args.checkpoint_path}: no such file")
+        return os.path.abspath(args.checkpoint_path)
+    root = os.path.join(log_root(), train_cfg.runner.experiment_name)
     load_run = -1 if args.load_run is None else args.load_run
     checkpoint = -1 if args.checkpoint is None else args.checkpoint
-    return get_load_path(root, load_run, checkpoint)
+    return find_checkpoint(root, load_run, checkpoint)
+
+
+def planned_outputs(args, out_dir: str, stem: str, episodes: int, formats: list) -> dict:
+    """kind -> path of every file or folder this call will write; FileExistsError for one that exists (no --force)."""
+    outputs = {}
+    if not args.no_eval:
+        outputs["eval"] = os.path.join(out_dir, f"eval_{stem}_{episodes}ep.json")
+    if args.curve:
+        outputs["curve"] = os.path.join(out_dir, f"eval_curve_{stem}_{episodes}ep.json")
+    if args.geometry:
+        outputs["geometry"] = os.path.join(out_dir, f"geometry_{stem}.json")
+    if args.video:
+        outputs["video"] = os.path.join(out_dir, f"play_{stem}.mp4")
+    if formats:
+        outputs["export"] = os.path.join(out_dir, "exported", stem)
+    refuse_existing(outputs.values(), args.force)
+    return outputs
 
 
 def _write_json(path: str, data: dict) -> None:
     """Write data as JSON via a temporary file, so a failed write leaves the old file whole."""
     partial = path + ".partial"
     try:
+        os.makedirs(os.path.dirname(path), exist_ok=True)
         with open(partial, "w") as f:
             json.dump(data, f, indent=2)
         os.replace(partial, path)
@@ -55,16 +90,18 @@ def _write_json(path: str, data: dict) -> None:
 
 
 def evaluate_curve(env, runner, final_path: str, args, progress: bool) -> list:
-    """Evaluate each model_<it>.pt of the run before final_path (args.episodes each) into <run>/eval_curve.json.
+    """Evaluate each model_<it>.pt of the run before final_path (args.episodes each), oldest first.
 
     Success vs training progress of the deterministic policy; the final checkpoint is evaluated by play() after
     this and appended. The runner is left holding the final checkpoint."""
+    from grasp_gym.rl.checkpoints import model_iterations
     from grasp_gym.utils.evaluation import evaluate_policy
-    from grasp_gym.utils.helpers import model_iterations
 
     run_dir = os.path.dirname(final_path)
     models = model_iterations(run_dir)
-    final_it = next(it for it, name in models.items() if name == os.path.basename(final_path))
+    final_it = next((it for it, name in models.items() if name == os.path.basename(final_path)), None)
+    if final_it is None:
+        raise ValueError(f"--curve needs a model_<it>.pt of a run folder, got {final_path}")
     curve = []
     for it in sorted(i for i in models if i < final_it):
         runner.load(os.path.join(run_dir, models[it]), map_location=str(args.rl_device))
@@ -75,22 +112,33 @@ def evaluate_curve(env, runner, final_path: str, args, progress: bool) -> list:
     return curve
 
 
-def play(args) -> dict:
-    """Load the run's checkpoint, export / evaluate / film as asked; returns the evaluation result."""
+def play(args) -> dict | None:
+    """Load the checkpoint, export / evaluate / film as asked; returns the evaluation result (None with --no_eval)."""
     formats = parse_formats(args.export) if args.export is not None else []  # bad format: fail before any work
+    if args.no_eval and args.curve:
+        raise ValueError("--curve evaluates every checkpoint: it cannot go with --no_eval")
     progress = not args.no_progress
     backend = select_gl_backend() if args.video else None  # before anything imports mujoco
     import grasp_gym.envs  # noqa: F401  (registers the tasks; imports mujoco)
+    from grasp_gym.sim import set_warp_verbose
     from grasp_gym.utils.evaluation import evaluate_policy, format_table
     from grasp_gym.utils.export import export_policy
     from grasp_gym.utils.task_registry import task_registry
     from grasp_gym.utils.video import make_renderer, record_video
 
+    set_warp_verbose(args.verbose)
+
     env_cfg, train_cfg = task_registry.get_cfgs(args.task)
     args.resume = False  # play loads the checkpoint itself, without creating a run folder
     update_cfg_from_args(None, train_cfg, args)
     path = resolve_checkpoint(args, train_cfg)
-    run_dir, stem = os.path.dirname(path), os.path.splitext(os.path.basename(path))[0]
+    stem = os.path.splitext(os.path.basename(path))[0]
+    on_cpu = str(args.sim_device).startswith("cpu")
+    cpu_default = args.episodes is None and on_cpu
+    if args.episodes is None:
+        args.episodes = min(env_cfg.env.cpu_num_envs, args.num_envs or env_cfg.env.cpu_num_envs) if on_cpu \
+            else PLAY_EPISODES
+    outputs = planned_outputs(args, outputs_beside(path, args.out), stem, args.episodes, formats)
     if args.num_envs is not None and args.num_envs > args.episodes:
         print(f"[play] --num_envs {args.num_envs} > --episodes {args.episodes}: using {args.episodes} envs")
         args.num_envs = args.episodes
@@ -110,24 +158,26 @@ def play(args) -> dict:
     policy = runner.get_inference_policy(device=env.device)
 
     if formats:
-        for name, written in export_policy(runner, os.path.join(run_dir, "exported"), formats).items():
+        for name, written in export_policy(runner, outputs["export"], formats).items():
             print(f"[play] exported {name}: {written}")
 
-    rounds = -(-args.episodes // env.num_envs)
-    print(f"[play] evaluating {args.episodes} episodes on {env.num_envs} envs ({env.device}), up to {rounds} "
-          f"episode(s) per env of {env.max_episode_length} decisions")
-    curve = evaluate_curve(env, runner, path, args, progress) if args.curve else None
-    result = evaluate_policy(env, policy, args.episodes, progress=progress)
-    result.update({"task": args.task, "checkpoint": path, "iteration": runner.current_learning_iteration,
-                   "device": str(env.device)})
-    print(format_table(result))
-    eval_path = os.path.join(run_dir, "eval.json")
-    _write_json(eval_path, result)
-    print(f"[play] wrote {eval_path}")
-    if curve is not None:
-        curve_path = os.path.join(run_dir, "eval_curve.json")
-        _write_json(curve_path, {"task": args.task, "episodes_per_point": args.episodes, "points": curve + [result]})
-        print(f"[play] wrote {curve_path}")
+    result = None
+    if not args.no_eval:
+        rounds = -(-args.episodes // env.num_envs)
+        why = " (the CPU default: one episode per env; --episodes to change)" if cpu_default else ""
+        print(f"[play] evaluating {args.episodes} episodes{why} on {env.num_envs} envs ({env.device}), up to "
+              f"{rounds} episode(s) per env of {env.max_episode_length} decisions")
+        curve = evaluate_curve(env, runner, path, args, progress) if args.curve else None
+        result = evaluate_policy(env, policy, args.episodes, progress=progress)
+        result.update({"task": args.task, "checkpoint": path, "iteration": runner.current_learning_iteration,
+                       "device": str(env.device)})
+        print(format_table(result))
+        _write_json(outputs["eval"], result)
+        print(f"[play] wrote {outputs['eval']}")
+        if curve is not None:
+            _write_json(outputs["curve"], {"task": args.task, "episodes_per_point": args.episodes,
+                                           "points": curve + [result]})
+            print(f"[play] wrote {outputs['curve']}")
 
     if args.geometry:
         from grasp_gym.utils.geometry_trace import format_trace, trace_geometry
@@ -135,15 +185,14 @@ def play(args) -> dict:
         trace = trace_geometry(env, policy)
         trace.update({"task": args.task, "checkpoint": path, "device": str(env.device)})
         print(format_trace(trace))
-        geometry_path = os.path.join(run_dir, f"geometry_{stem}.json")
-        _write_json(geometry_path, trace)
-        print(f"[play] wrote {geometry_path}")
+        _write_json(outputs["geometry"], trace)
+        print(f"[play] wrote {outputs['geometry']}")
 
     if args.video:
-        video_path = os.path.join(run_dir, f"play_{stem}.mp4")
-        info = record_video(env, policy, video_path, env_ids=range(args.video_envs), num_steps=args.video_steps,
-                            progress=progress)
-        print(f"[play] wrote {video_path}: {info['frames']} frames at {info['fps']:g} fps of env(s) "
+        os.makedirs(os.path.dirname(outputs["video"]), exist_ok=True)
+        info = record_video(env, policy, outputs["video"], env_ids=range(args.video_envs),
+                            num_steps=args.video_steps, progress=progress)
+        print(f"[play] wrote {outputs['video']}: {info['frames']} frames at {info['fps']:g} fps of env(s) "
               f"{info['envs']}, camera '{info['camera']}', MUJOCO_GL={backend}")
     return result
 

@@ -25,7 +25,10 @@ def parse_args(argv=None):
     p.add_argument("--steps", type=int, default=50, help="profiled steps (after 20 warm-up steps and 50 timed ones)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="SECTION.FIELD=VALUE")
     p.add_argument("--out", default=None, help="also write the report to this file")
+    p.add_argument("--force", action="store_true", help="replace --out if it exists")
     args = p.parse_args(argv)
+    if args.out and os.path.exists(args.out) and not args.force:
+        p.error(f"{args.out} exists: pass --force to replace it")
     if args.num_envs < 1 or args.steps < 1:
         p.error("--num_envs and --steps must be positive")
     if args.device.startswith("cuda") and not torch.cuda.is_available():

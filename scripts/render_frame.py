@@ -4,9 +4,8 @@ import os
 import sys
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
+from grasp_gym.paths import log_root, refuse_existing
 from grasp_gym.utils.video import select_gl_backend
-
-DEFAULT_OUT = os.path.join(GRASP_GYM_ROOT_DIR, "docs", "images", "grasp_scene.png")
 
 
 def render(out: str, camera: str, width: int, height: int, distance: float | None, azimuth: float | None,
@@ -42,7 +41,9 @@ def render(out: str, camera: str, width: int, height: int, distance: float | Non
 def main(argv=None) -> int:
     """Parse the arguments, choose a headless GL backend (EGL, else OSMesa) and render."""
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--out", default=DEFAULT_OUT, help="PNG path (default docs/images/grasp_scene.png)")
+    parser.add_argument("--out", default=None, help="PNG path (default <log root>/render/grasp_scene.png; the README's "
+                        "picture is docs/images/grasp_scene.png)")
+    parser.add_argument("--force", action="store_true", help="replace --out if it exists")
     parser.add_argument("--camera", default="overview", help="named MJCF camera")
     parser.add_argument("--width", type=int, default=960)
     parser.add_argument("--height", type=int, default=540)
@@ -50,6 +51,11 @@ def main(argv=None) -> int:
     parser.add_argument("--azimuth", type=float, default=None, help="free camera: deg")
     parser.add_argument("--elevation", type=float, default=None, help="free camera: deg (negative = from above)")
     args = parser.parse_args(argv)
+    args.out = args.out or os.path.join(log_root(), "render", "grasp_scene.png")
+    try:
+        refuse_existing([args.out], args.force)
+    except FileExistsError as err:
+        parser.error(str(err))
     backend = select_gl_backend()  # before mujoco is imported
     path = render(args.out, args.camera, args.width, args.height, args.distance, args.azimuth, args.elevation)
     print(f"[render_frame] MUJOCO_GL={backend}: wrote {path}")

@@ -20,13 +20,13 @@ from grasp_gym.utils.helpers import (
     apply_overrides,
     class_to_dict,
     get_args,
-    get_load_path,
     parse_device,
     set_seed,
     train_cfg_to_runner_dict,
     update_cfg_from_args,
     update_class_from_dict,
 )
+from grasp_gym.rl.checkpoints import find_checkpoint, latest_run
 from grasp_gym.utils.runner import GraspGymRunner
 from grasp_gym.utils.task_registry import TaskRegistry
 
@@ -238,24 +238,34 @@ def _touch(path):
     open(path, "w").close()
 
 
-def test_get_load_path(tmp_path):
+def test_find_checkpoint(tmp_path):
     root = tmp_path / "franka_grasp_snn"
     with pytest.raises(FileNotFoundError, match=f"no runs in {root}"):
-        get_load_path(str(root))
+        find_checkpoint(str(root))
     for f in ("2024-01-01_00-00-00_a/model_50.pt", "2024-01-02_00-00-00_b/model_2.pt",
               "2024-01-02_00-00-00_b/model_10.pt", "2024-01-02_00-00-00_b/model_9.pt.tmp",
               "2024-01-03_00-00-00_crashed/train_cfg.yaml"):
         _touch(str(root / f))
     latest = root / "2024-01-02_00-00-00_b"
-    assert get_load_path(str(root)) == str(latest / "model_10.pt")
-    assert get_load_path(str(root), "2024-01-02_00-00-00_b", 2) == str(latest / "model_2.pt")
-    assert get_load_path(str(root), str(root / "2024-01-01_00-00-00_a")).endswith("a/model_50.pt")
+    assert find_checkpoint(str(root)) == str(latest / "model_10.pt")
+    assert find_checkpoint(str(root), "2024-01-02_00-00-00_b", 2) == str(latest / "model_2.pt")
+    assert find_checkpoint(str(root), str(root / "2024-01-01_00-00-00_a")).endswith("a/model_50.pt")
     with pytest.raises(FileNotFoundError, match=r"no model_7\.pt in .*saved iterations: 2, 10"):
-        get_load_path(str(root), -1, 7)
+        find_checkpoint(str(root), -1, 7)
     with pytest.raises(FileNotFoundError, match="run 'nope' not found"):
-        get_load_path(str(root), "nope")
-    with pytest.raises(FileNotFoundError, match="no model_\\*\\.pt in .*crashed"):
-        get_load_path(str(root), "2024-01-03_00-00-00_crashed")
+        find_checkpoint(str(root), "nope")
+    with pytest.raises(FileNotFoundError, match="no model_\\*\\.pt in .*crashed.*--checkpoint_path FILE"):
+        find_checkpoint(str(root), "2024-01-03_00-00-00_crashed")
+
+
+def test_the_latest_run_is_the_one_saved_last_not_the_last_name(tmp_path):
+    # a hand-named folder sorts after every dated one; it holds an older checkpoint, so it is not the latest run
+    for name, mtime in (("my_good_run", 1_000), ("2024-01-01_00-00-00", 2_000), ("2024-01-02_00-00-00", 3_000)):
+        _touch(str(tmp_path / name / "model_5.pt"))
+        os.utime(tmp_path / name / "model_5.pt", (mtime, mtime))
+    assert latest_run(str(tmp_path)) == str(tmp_path / "2024-01-02_00-00-00")
+    os.utime(tmp_path / "my_good_run" / "model_5.pt", (4_000, 4_000))  # trained on: now it is the latest
+    assert latest_run(str(tmp_path)) == str(tmp_path / "my_good_run")
 
 
 # ----------------------------------------------------------------------------------------------- registry
@@ -328,7 +338,7 @@ def test_runner_checkpoints_env_state(tmp_path):
     runner.learn(2)
     env.counter = 123
     runner.save(str(tmp_path / "model_1.pt"), infos={"note": 1})
-    saved = torch.load(tmp_path / "model_1.pt", weights_only=False)
+    saved = torch.load(tmp_path / "model_1.pt", weights_only=True)
     assert saved["infos"]["env_state"]["counter"] == 123 and saved["infos"]["note"] == 1
     env2 = small_env()
     runner2 = GraspGymRunner(env2, train_cfg_to_runner_dict(SmallPPO()), None, device="cpu")
@@ -338,6 +348,19 @@ def test_runner_checkpoints_env_state(tmp_path):
     GraspGymRunner(env3, train_cfg_to_runner_dict(SmallPPO()), None).load(str(tmp_path / "model_1.pt"),
                                                                            load_cfg={"actor": True})
     assert env3.counter == 0  # a partial load_cfg without env_state leaves the env alone
+
+
+def test_learning_after_a_load_continues_after_the_loaded_iteration(tmp_path):
+    runner = GraspGymRunner(small_env(), train_cfg_to_runner_dict(SmallPPO()), None, device="cpu")
+    runner.learn(2)  # iterations 0 and 1
+    assert runner.current_learning_iteration == 1
+    runner.save(str(tmp_path / "model_1.pt"))
+    resumed = GraspGymRunner(small_env(), train_cfg_to_runner_dict(SmallPPO()), None, device="cpu")
+    resumed.load(str(tmp_path / "model_1.pt"))
+    resumed.learn(1)  # iteration 2, not iteration 1 a second time
+    assert resumed.current_learning_iteration == 2
+    runner.learn(1)  # learning again in the same process also goes on from the last iteration
+    assert runner.current_learning_iteration == 2
 
 
 def test_make_env_and_alg_runner(tmp_path, capsys):
@@ -392,3 +415,29 @@ def test_task_registry_imports_first_in_a_fresh_interpreter():
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr[-2000:]
     assert p.stdout.split() == ["8192"]  # FrankaGraspCfg.env.num_envs
+
+
+# ----------------------------------------------------------------------------------------------- number checks
+def test_every_task_default_passes_the_number_checks():
+    import grasp_gym.envs  # noqa: F401  (registers the tasks)
+    from grasp_gym.config.checks import check_numbers
+    from grasp_gym.utils.task_registry import task_registry
+
+    for name in task_registry.task_names:
+        check_numbers(*task_registry.get_cfgs(name))
+
+
+def test_number_checks_name_the_field():
+    from grasp_gym.config.checks import check_numbers
+
+    env_cfg, train_cfg = ChildCfg(), SmallPPO()
+    env_cfg.curriculum.stages = [{"until_step": None, "weights": {"task": float("nan")}}]
+    with pytest.raises(ValueError, match=r"^curriculum\.stages\[0\]\.weights\.task = nan: config numbers must be"):
+        check_numbers(env_cfg, None)
+    env_cfg = ChildCfg()
+    env_cfg.sim.decimation = 0
+    with pytest.raises(ValueError, match=r"^sim\.decimation = 0: must be >= 1$"):
+        check_numbers(env_cfg, train_cfg)
+    train_cfg.algorithm.learning_rate = 0.0
+    with pytest.raises(ValueError, match=r"^train\.algorithm\.learning_rate = 0\.0: must be > 0 and <= 1$"):
+        check_numbers(None, train_cfg)

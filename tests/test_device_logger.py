@@ -2,6 +2,7 @@
 import torch
 from rsl_rl.utils.logger import Logger
 
+from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.utils.device_logger import DeviceEpisodeLogger
 
 
@@ -44,12 +45,26 @@ def test_matches_rsl_rl_logger_including_more_than_100_ends_at_once(tmp_path):
     assert len(logger.ep_extras) == len(reference.ep_extras) == 4
 
 
-def test_refuses_a_logger_with_rnd_buffers(tmp_path):
-    logger = Logger(str(tmp_path), {"algorithm": {"rnd_cfg": {"weight": 1.0}}, "logger": "tensorboard"}, {}, 2,
-                    False, 1, 0, "cpu")
-    try:
-        DeviceEpisodeLogger.from_logger(logger)
-    except ValueError as err:
-        assert "RND" in str(err)
-    else:
-        raise AssertionError("an RND logger was taken over")
+def test_with_rnd_the_episode_bookkeeping_is_rsl_rl_own(tmp_path):
+    """RND keeps extrinsic and intrinsic reward buffers the device rings do not have: rsl-rl's code fills them."""
+    cfg = {"algorithm": {"rnd_cfg": {"weight": 1.0}}, "logger": "tensorboard"}
+    loggers = []
+    for name in ("rsl", "device"):
+        logger = Logger(str(tmp_path / name), cfg, {}, 2, False, 1, 0, "cpu")
+        logger.init_logging_writer()
+        loggers.append(logger)
+    reference, logger = loggers[0], DeviceEpisodeLogger.from_logger(loggers[1])
+    for done in ([0, 0], [1, 0], [0, 1]):
+        for each in (reference, logger):
+            each.process_env_step(torch.tensor([1.0, 2.0]), torch.tensor(done), {}, torch.tensor([0.5, 0.25]))
+    assert list(logger.rewbuffer) == list(reference.rewbuffer) == [3.0, 6.75]  # 2 x (1 + 0.5), 3 x (2 + 0.25)
+    assert list(logger.irewbuffer) == list(reference.irewbuffer) == [1.0, 0.75]
+
+
+def test_stores_the_git_state_of_checkouts_only(tmp_path):
+    _, logger = _loggers(tmp_path, 1)
+    # rsl-rl lists its own install, which a pip install is not a checkout of: no "Could not find git" warning
+    assert logger.git_status_repos == []
+    logger.add_git_repo(str(tmp_path))  # not in a checkout: skipped
+    logger.add_git_repo(GRASP_GYM_ROOT_DIR)
+    assert logger.git_status_repos == [GRASP_GYM_ROOT_DIR]

@@ -45,6 +45,9 @@ def test_energy_of_trained_policies(trained_pair):
     assert os.path.isfile(os.path.join(trained_pair, "franka_grasp_snn", run, "energy.md"))
     # a log root outside the repository is left out of the report: <experiment>/<run>/<checkpoint>
     assert out["snn_checkpoint"].startswith(f"franka_grasp_snn/{run}/model_") and out["snn_checkpoint"].endswith(".pt")
+    again = _run("energy.py", "--task", "franka_grasp_snn", "--device", "cpu", "--num_envs", "4", "--steps", "3",
+                 log_dir=trained_pair)  # the tables exist: not measured again, not replaced
+    assert again.returncode == 2 and "energy.md exists: pass --force to replace it" in again.stderr
 
 
 def test_wrong_model_kind_is_refused(trained_pair):

@@ -1,6 +1,6 @@
 """scripts/train.py and scripts/play.py end to end on the CPU.
 
-Covers the run folder, resume, success table, MP4, exports and errors.
+Covers the run folder, resume, success table, MP4, exports, checkpoints from elsewhere and errors.
 """
 import json
 import math
@@ -49,8 +49,8 @@ def run_dirs(log_dir):
 
 
 def load_ckpt(path):
-    """A checkpoint dict as rsl-rl saved it."""
-    return torch.load(path, weights_only=False, map_location="cpu")
+    """A checkpoint dict as rsl-rl saved it (tensors and plain containers only)."""
+    return torch.load(path, weights_only=True, map_location="cpu")
 
 
 @pytest.fixture(scope="module")
@@ -59,13 +59,19 @@ def log_dir(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def trained(log_dir):
-    """A 2-iteration training run; returns its folder."""
+def first_run(log_dir):
+    """A 2-iteration training run; returns (process, its folder)."""
     p = run_script("train.py", "--task", TASK, "--num_envs", str(NUM_ENVS), "--max_iterations", "2",
                    "--run_name", "first", "--set", SHORT, log_dir=log_dir)
     assert p.returncode == 0, p.stderr[-3000:]
     (run,) = run_dirs(log_dir)
-    return run
+    return p, run
+
+
+@pytest.fixture(scope="module")
+def trained(first_run):
+    """The folder of the 2-iteration training run."""
+    return first_run[1]
 
 
 @pytest.fixture(scope="module")
@@ -107,12 +113,27 @@ def test_train_writes_checkpoint_and_configs(trained):
     assert ckpt["infos"]["env_state"]["curriculum"]["t"] == 2 * STEPS_PER_ITERATION
 
 
+def test_train_output_is_short_and_says_what_to_run_next(first_run):
+    p, run = first_run
+    out = p.stdout + p.stderr
+    assert not re.search(r"^Module .* load on device", out, re.M)  # warp's ~40 lines need --verbose
+    assert "Could not find git repository" not in out  # rsl-rl's pip install is not a checkout
+    assert p.stdout.rstrip().splitlines()[-2:] == [
+        f"[train] done: the policy is {run}/model_1.pt",
+        f"[train] next, evaluate it: python scripts/play.py --task={TASK} --checkpoint_path={run}/model_1.pt "
+        f"--set {SHORT}",
+    ]
+
+
 def test_resume_restores_iteration_counters_normalizer_and_optimizer(trained, resumed):
     with open(os.path.join(resumed, "resumed_from.txt")) as f:
         assert f.read().strip() == os.path.join(trained, "model_1.pt")
-    assert resumed.endswith("_resumed") and "model_2.pt" in os.listdir(resumed)
-    parent, child = load_ckpt(os.path.join(trained, "model_1.pt")), load_ckpt(os.path.join(resumed, "model_2.pt"))
-    assert child["iter"] == 2  # rsl-rl continues at the loaded iteration: 1 + 2 - 1
+    # model_1.pt holds iterations 0 and 1: the resumed run runs iterations 2 and 3 and saves the last as model_3.pt,
+    # so no checkpoint name of the parent is written again with other contents
+    assert resumed.endswith("_resumed") and sorted(f for f in os.listdir(resumed) if f.endswith(".pt")) == \
+        ["model_3.pt"]
+    parent, child = load_ckpt(os.path.join(trained, "model_1.pt")), load_ckpt(os.path.join(resumed, "model_3.pt"))
+    assert parent["iter"] == 1 and child["iter"] == 3
     # the counters continue from the parent's 48 steps instead of restarting at 0
     assert child["infos"]["env_state"]["common_step_counter"] == 4 * STEPS_PER_ITERATION
     assert child["infos"]["env_state"]["curriculum"]["t"] == 4 * STEPS_PER_ITERATION
@@ -138,6 +159,7 @@ def test_ctrl_c_saves_a_checkpoint(tmp_path):
     finally:
         p.kill()
     assert p.returncode == 130, out[-2000:]
+    # the last completed iteration is saved under its own number (the one running is not: it may be half done)
     match = re.search(r"\[train\] interrupted: saved (\S+model_(\d+)\.pt)", out)
     assert match and os.path.isfile(match.group(1)) and int(match.group(2)) >= 1
     assert load_ckpt(match.group(1))["iter"] == int(match.group(2))
@@ -150,10 +172,11 @@ def test_play_prints_success_table_and_writes_eval_json(played):
     for label in ("grasp success rate", "lift success rate", "mean episode return", "mean time to grasp"):
         assert label in out
     assert re.search(r"grasp success rate\s+\d+\.\d\d %\s+\[95 % CI\s+\d+\.\d\d – \s*\d+\.\d\d %\]", out)
-    assert "evaluate" in p.stderr and "video" in p.stderr  # the progress bars
-    with open(os.path.join(run, "eval.json")) as f:
+    # the progress bars; the evaluation's counts decisions (25 per episode), so it moves from the first step
+    assert re.search(r"evaluate: .*\| *\d+/25 ", p.stderr) and "video" in p.stderr
+    with open(os.path.join(run, "eval_model_3_16ep.json")) as f:  # one file per checkpoint and episode count
         result = json.load(f)
-    assert result["checkpoint"] == os.path.join(run, "model_2.pt") and result["iteration"] == 2
+    assert result["checkpoint"] == os.path.join(run, "model_3.pt") and result["iteration"] == 3
     assert result["episodes"] == 16 and result["num_envs"] == NUM_ENVS and result["episode_length_s"] == 0.5
     assert result["steps"] == 25  # one episode per world: every world's first episode ends by its time-out
     for key in ("grasp", "lift"):
@@ -166,11 +189,11 @@ def test_play_prints_success_table_and_writes_eval_json(played):
 
 def test_play_geometry_traces_the_episode_up_to_its_time_out(played):
     p, run = played
-    with open(os.path.join(run, "geometry_model_2.json")) as f:
+    with open(os.path.join(run, "geometry_model_3.json")) as f:
         trace = json.load(f)
     # 25-decision episodes: decisions 1..24 are traced, the 25th is the time-out that resets every world
     assert [r["decision"] for r in trace["rows"]] == list(range(1, 25))
-    assert trace["checkpoint"] == os.path.join(run, "model_2.pt") and trace["num_envs"] == NUM_ENVS
+    assert trace["checkpoint"] == os.path.join(run, "model_3.pt") and trace["num_envs"] == NUM_ENVS
     assert "| decision | alive | d_mid |" in p.stdout and "| 24 |" in p.stdout
 
 
@@ -178,7 +201,7 @@ def test_play_video_has_one_frame_per_decision(played):
     import imageio.v2 as imageio
 
     p, run = played
-    path = os.path.join(run, "play_model_2.mp4")
+    path = os.path.join(run, "play_model_3.mp4")
     assert os.path.getsize(path) > 1000 and not any(".partial" in f for f in os.listdir(run))
     reader = imageio.get_reader(path, format="FFMPEG")
     frames = [frame for frame in reader]
@@ -197,12 +220,12 @@ def test_play_exports_reproduce_the_policy(played):
     from grasp_gym.utils.task_registry import task_registry
 
     _, run = played
-    exported = os.path.join(run, "exported")
+    exported = os.path.join(run, "exported", "model_3")
     assert sorted(os.listdir(exported)) == ["policy.onnx", "policy.pt"]  # ONNX weights embedded, no .data file
     jit_path, onnx_path = os.path.join(exported, "policy.pt"), os.path.join(exported, "policy.onnx")
     env = make_cpu_env(4, TASK, **{"env.episode_length_s": 0.5})
     runner, _ = task_registry.make_alg_runner(env, TASK, args=get_args(argv=["--sim_device", "cpu"]), log_root=None)
-    runner.load(os.path.join(run, "model_2.pt"))
+    runner.load(os.path.join(run, "model_3.pt"))
     policy = runner.get_inference_policy(device="cpu")
     obs_rows, ref_rows = [], []
     with torch.inference_mode():
@@ -232,18 +255,94 @@ def test_play_exports_reproduce_the_policy(played):
 
 
 def test_play_curve_evaluates_every_checkpoint_oldest_first(log_dir, trained, played):
+    # --load_run takes a run folder relative to the working directory too (here the repository root)
     p = run_script("play.py", "--task", TASK, "--num_envs", "4", "--episodes", "4", "--set", SHORT, "--load_run",
-                   trained, "--curve", "--no_progress", log_dir=log_dir)
+                   os.path.relpath(trained, GRASP_GYM_ROOT_DIR), "--curve", "--no_progress", log_dir=log_dir)
     assert p.returncode == 0, p.stderr[-3000:]
-    with open(os.path.join(trained, "eval_curve.json")) as f:
+    with open(os.path.join(trained, "eval_curve_model_1_4ep.json")) as f:
         curve = json.load(f)
     points = curve["points"]
     assert curve["episodes_per_point"] == 4 and [pt["iteration"] for pt in points] == [0, 1]
     assert [os.path.basename(pt["checkpoint"]) for pt in points if "checkpoint" in pt] == ["model_1.pt"]
     for pt in points:
         assert pt["episodes"] == 4 and pt["grasp_rate"] == pt["grasp_successes"] / 4
-    with open(os.path.join(trained, "eval.json")) as f:  # the final point is the run's evaluation
+    with open(os.path.join(trained, "eval_model_1_4ep.json")) as f:  # the final point is the run's evaluation
         assert json.load(f) == points[-1]
+
+
+# ------------------------------------------------------------------------------------------------ nothing lost
+def test_an_evaluation_is_never_replaced_without_force(log_dir, trained, played):
+    """The CPU default evaluates one episode per env (64, under a minute); a second identical call refuses to
+    replace its file, --force replaces it."""
+    play = lambda *extra: run_script("play.py", "--task", TASK, "--set", SHORT, "--checkpoint_path",  # noqa: E731
+                                     os.path.join(trained, "model_1.pt"), "--no_progress", *extra, log_dir=log_dir)
+    p = play()
+    assert p.returncode == 0, p.stderr[-3000:]
+    assert "evaluating 64 episodes (the CPU default: one episode per env; --episodes to change)" in p.stdout
+    path = os.path.join(trained, "eval_model_1_64ep.json")
+    before = os.stat(path).st_mtime_ns
+    again = play()
+    (error,) = [line for line in again.stderr.splitlines() if "error:" in line]
+    assert again.returncode == 2 and f"{path} exists: pass --force to replace it" in error
+    assert os.stat(path).st_mtime_ns == before
+    assert play("--force").returncode == 0 and os.stat(path).st_mtime_ns > before
+
+
+def test_export_and_video_without_an_evaluation(log_dir, trained):
+    before = set(os.listdir(trained))
+    p = run_script("play.py", "--task", TASK, "--num_envs", "2", "--set", SHORT, "--checkpoint_path",
+                   os.path.join(trained, "model_0.pt"), "--no_eval", "--export", "jit", "--video", "--video_steps", "3",
+                   "--no_progress", log_dir=log_dir)
+    assert p.returncode == 0, p.stderr[-3000:]
+    assert "evaluating" not in p.stdout
+    assert set(os.listdir(trained)) - before == {"play_model_0.mp4", "exported"}  # no eval_*.json
+    assert os.listdir(os.path.join(trained, "exported")) == ["model_0"]
+
+
+def test_a_gpu_checkpoint_from_elsewhere_plays_and_resumes_on_the_cpu(tmp_path):
+    """pretrained/ holds checkpoints trained on an H100 (capturable CUDA Adam): both work on the CPU, and playing
+    writes under the log root, never into the tracked folder."""
+    checkpoint = os.path.join("pretrained", "franka_grasp_snn_seed3", "model_299.pt")
+    tracked = snapshot(os.path.join(GRASP_GYM_ROOT_DIR, "pretrained"))
+    p = run_script("play.py", "--task", TASK, "--num_envs", "2", "--episodes", "2", "--set", SHORT,
+                   "--checkpoint_path", checkpoint, "--no_progress", log_dir=tmp_path)
+    assert p.returncode == 0, p.stderr[-3000:]
+    with open(tmp_path / "play" / "pretrained_franka_grasp_snn_seed3" / "eval_model_299_2ep.json") as f:
+        assert json.load(f)["iteration"] == 299
+    p = run_script("train.py", "--task", TASK, "--num_envs", "4", "--max_iterations", "1", "--set", SHORT,
+                   "--checkpoint_path", checkpoint, log_dir=tmp_path)
+    assert p.returncode == 0, p.stderr[-3000:]
+    (run,) = run_dirs(tmp_path)
+    parent, child = load_ckpt(os.path.join(GRASP_GYM_ROOT_DIR, checkpoint)), load_ckpt(os.path.join(run, "model_300.pt"))
+    assert child["iter"] == 300 and "Learning iteration 300/301" in p.stdout
+    updates = 5 * 4  # num_learning_epochs x num_mini_batches of the one iteration
+    steps = lambda c: float(c["optimizer_state_dict"]["state"][0]["step"])  # noqa: E731
+    assert steps(child) == steps(parent) + updates  # Adam's state came along, moved to the CPU
+    assert snapshot(os.path.join(GRASP_GYM_ROOT_DIR, "pretrained")) == tracked
+
+
+def test_a_pickled_payload_in_a_checkpoint_never_runs(tmp_path):
+    marker = tmp_path / "payload_ran"
+    evil = tmp_path / "model_7.pt"
+    torch.save({"actor_state_dict": _Payload(f"touch {marker}"), "iter": 7}, evil)
+    for script in ("play.py", "train.py"):
+        p = run_script(script, "--task", TASK, "--num_envs", "2", "--checkpoint_path", str(evil),
+                       log_dir=tmp_path / "logs")
+        errors = [line for line in p.stderr.splitlines() if "error:" in line]
+        assert p.returncode == 2 and len(errors) == 1, p.stderr[-2000:]
+        assert f"refused {evil}: it holds a pickled object (posix.system)" in errors[0]
+        assert not marker.exists()
+    assert not (tmp_path / "logs").exists()  # the failed resume left no run folder
+
+
+class _Payload:
+    """Unpickling this calls os.system(command): what a checkpoint from an untrusted source can hold."""
+
+    def __init__(self, command):
+        self.command = command
+
+    def __reduce__(self):
+        return os.system, (self.command,)
 
 
 # ------------------------------------------------------------------------------------------------ evaluation
@@ -296,6 +395,7 @@ def test_evaluate_splits_the_return_into_its_reward_terms():
 
 
 # ------------------------------------------------------------------------------------------------ bad input
+ANN_CHECKPOINT = os.path.join(GRASP_GYM_ROOT_DIR, "pretrained", "franka_grasp_ann_seed1", "model_299.pt")
 BAD_INPUT = [
     ("train.py", ["--task", "no_such_task"], r"unknown task 'no_such_task'; registered tasks: .*franka_grasp_snn"),
     ("play.py", ["--task", "no_such_task"], r"unknown task 'no_such_task'; registered tasks: .*franka_grasp_snn"),
@@ -303,11 +403,23 @@ BAD_INPUT = [
     ("play.py", ["--num_envs", "-3"], r"--num_envs: must be a positive integer, got -3"),
     ("train.py", ["--set", "env.no_such_field=1"], r"'env' has no field 'no_such_field'"),
     ("play.py", ["--set", "env.no_such_field=1"], r"'env' has no field 'no_such_field'"),
+    ("train.py", ["--set", "rewards.scales.task=nan"], r"rewards\.scales\.task = nan: config numbers must be finite"),
+    ("train.py", ["--set", "rewards.scales.task=1e999"], r"rewards\.scales\.task = inf: config numbers must be"),
+    ("train.py", ["--set", "sim.dt=-0.01"], r"sim\.dt = -0\.01: must be > 0 and <= 0\.1"),
+    ("play.py", ["--set", "train.algorithm.gamma=2"], r"train\.algorithm\.gamma = 2\.0: must be > 0 and <= 1"),
     ("train.py", ["--resume", "--experiment_name", "nothing_here"], r"no runs in \S*nothing_here"),
     ("play.py", ["--experiment_name", "nothing_here"], r"no runs in \S*nothing_here"),
     ("play.py", ["--load_run", "no_such_run"], r"run 'no_such_run' not found: no folder \S*no_such_run"),
-    ("play.py", ["--checkpoint", "999"], r"no model_999\.pt in \S*_resumed \(saved iterations: 2\)"),
+    ("play.py", ["--checkpoint", "999"], r"no model_999\.pt in \S*_resumed \(saved iterations: 3\)"),
     ("play.py", ["--export", "jit,bogus"], r"unknown export format 'bogus'; available: jit, onnx"),
+    ("train.py", ["--checkpoint_path", "{bad}/corrupt.pt"], r"cannot read \S*corrupt\.pt: not a torch checkpoint"),
+    ("play.py", ["--checkpoint_path", "{bad}/corrupt.pt"], r"cannot read \S*corrupt\.pt: not a torch checkpoint"),
+    ("train.py", ["--checkpoint_path", "{bad}/no_such.pt"], r"no checkpoint file \S*no_such\.pt"),
+    ("train.py", ["--checkpoint_path", "{bad}/weights.pt"], r"weights\.pt is not an rsl-rl policy checkpoint: it has "
+                                                            r"no actor_state_dict, critic_state_dict"),
+    # an ANN checkpoint for the SNN task: its layers do not fit the spiking models
+    ("train.py", ["--checkpoint_path", ANN_CHECKPOINT], r"model_299\.pt does not fit the models of this task \("),
+    ("play.py", ["--checkpoint_path", ANN_CHECKPOINT], r"model_299\.pt does not fit the models of this task \("),
 ]
 
 
@@ -315,12 +427,18 @@ BAD_IDS = [f"{s}:{' '.join(a)}" for s, a, _ in BAD_INPUT]
 
 
 @pytest.fixture(scope="module")
-def bad_runs(log_dir, resumed):
+def bad_runs(log_dir, resumed, tmp_path_factory):
     """Run every BAD_INPUT case (4 at a time: they are mostly imports) against the log folder of the runs above;
     returns (id -> CompletedProcess, whether the log folder stayed the same)."""
+    bad = tmp_path_factory.mktemp("bad_checkpoints")
+    (bad / "corrupt.pt").write_bytes(b"not a checkpoint" * 64)
+    torch.save({"weight": torch.zeros(3)}, bad / "weights.pt")  # a torch file, but no policy
     before = snapshot(log_dir)
-    run = lambda case: run_script(case[0], "--task", TASK, "--num_envs", "2", "--set", SHORT, *case[1],  # noqa: E731
-                                  log_dir=log_dir)
+
+    def run(case):
+        args = [a.replace("{bad}", str(bad)) for a in case[1]]
+        return run_script(case[0], "--task", TASK, "--num_envs", "2", "--set", SHORT, *args, log_dir=log_dir)
+
     with ThreadPoolExecutor(max_workers=4) as pool:
         results = dict(zip(BAD_IDS, pool.map(run, BAD_INPUT)))
     return results, snapshot(log_dir) == before

@@ -196,14 +196,12 @@ class GraphedPPO(PPO):
         return saved
 
     def load(self, loaded_dict: dict, load_cfg: dict | None, strict: bool) -> bool:
-        """rsl-rl's load; the optimizer keeps reading this algorithm's lr tensor and its own capturable setting."""
+        """rsl-rl's load; the optimizer keeps reading this algorithm's lr tensor. (A checkpoint from another device
+        needs its optimizer flags fitted first: GraspGymRunner.load does that.)"""
         iteration = super().load(loaded_dict, load_cfg, strict)
         self._graph = None  # the optimizer's state tensors were replaced: record again on the next update
         self.lr_tensor.fill_(float(self.optimizer.param_groups[0]["lr"]))
         self.learning_rate = float(self.lr_tensor)
         for group in self.optimizer.param_groups:
-            group["lr"], group["capturable"] = self.lr_tensor, self.on_cuda
-        for state in self.optimizer.state.values():
-            if "step" in state:
-                state["step"] = state["step"].to(self.device if self.on_cuda else "cpu")
+            group["lr"] = self.lr_tensor
         return iteration

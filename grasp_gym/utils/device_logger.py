@@ -7,6 +7,7 @@ written with a scatter (no sync); the deques rsl-rl's log() averages are filled 
 """
 from __future__ import annotations
 
+import git
 import torch
 from rsl_rl.utils.logger import Logger
 
@@ -17,12 +18,19 @@ class DeviceEpisodeLogger(Logger):
     @classmethod
     def from_logger(cls, logger: Logger) -> "DeviceEpisodeLogger":
         """Take over a constructed Logger (its config, writer state and buffers) and add the device rings."""
-        if logger.cfg["algorithm"].get("rnd_cfg"):
-            raise ValueError("DeviceEpisodeLogger keeps no RND reward buffers; keep rsl-rl's Logger with rnd_cfg")
         new = cls.__new__(cls)
         new.__dict__.update(logger.__dict__)
+        new.rnd = bool(logger.cfg["algorithm"].get("rnd_cfg"))  # RND's extra buffers: rsl-rl's own bookkeeping
+        new.last_iteration = None  # the last iteration log() was called for (the runner's completed iteration)
+        # rsl-rl stores the git state of its own install, which a pip install is not: keep only real checkouts
+        new.git_status_repos = [p for p in logger.git_status_repos if _in_git_checkout(p)]
         new._init_rings()
         return new
+
+    def add_git_repo(self, path: str) -> None:
+        """Also store the git state of the checkout holding path (skipped outside a git checkout)."""
+        if _in_git_checkout(path) and path not in self.git_status_repos:
+            self.git_status_repos.append(path)
 
     def _init_rings(self) -> None:
         self.ring_size = self.rewbuffer.maxlen
@@ -34,7 +42,10 @@ class DeviceEpisodeLogger(Logger):
         self._ring_filled = torch.zeros((), dtype=torch.long, device=dev)
 
     def process_env_step(self, rewards, dones, extras, intrinsic_rewards=None) -> None:
-        """Like Logger.process_env_step, without a host sync (no RND: from_logger refuses it)."""
+        """Like Logger.process_env_step, without a host sync (with RND: rsl-rl's own)."""
+        if self.rnd:
+            super().process_env_step(rewards, dones, extras, intrinsic_rewards)
+            return
         if self.writer is None:
             return
         if "episode" in extras:
@@ -65,8 +76,18 @@ class DeviceEpisodeLogger(Logger):
         self.lenbuffer.clear()
         self.lenbuffer.extend(self._ring_length[:filled].tolist())
 
-    def log(self, *args, **kwargs) -> None:
-        """rsl-rl's log(), after the deques are brought up to date."""
-        if self.writer is not None:
+    def log(self, it: int, *args, **kwargs) -> None:
+        """rsl-rl's log() of iteration it (called once it completed), after the deques are brought up to date."""
+        self.last_iteration = it
+        if self.writer is not None and not self.rnd:
             self.sync_buffers()
-        super().log(*args, **kwargs)
+        super().log(it, *args, **kwargs)
+
+
+def _in_git_checkout(path: str) -> bool:
+    """True when path lies in a git working tree (what rsl-rl's _store_code_state can read)."""
+    try:
+        git.Repo(path, search_parent_directories=True)
+    except (git.InvalidGitRepositoryError, git.NoSuchPathError):
+        return False
+    return True

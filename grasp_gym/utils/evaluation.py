@@ -66,7 +66,9 @@ def evaluate_policy(env, policy, num_episodes: int, progress: bool = True) -> di
     recurrent = bool(getattr(policy, "is_recurrent", False))
 
     start, steps, done_total = time.perf_counter(), 0, 0
-    bar = tqdm(total=int(num_episodes), desc="evaluate", unit="ep", disable=not progress, leave=False)
+    # the bar counts decisions, so it moves from the first step (episodes all end together at the time-out)
+    bar = tqdm(total=int(quota.max()) * int(env.max_episode_length), desc="evaluate", unit="step",
+               disable=not progress, leave=False)
     with torch.inference_mode():
         obs = env.reset()
         while done_total < num_episodes:
@@ -103,9 +105,9 @@ def evaluate_policy(env, policy, num_episodes: int, progress: bool = True) -> di
             length.masked_fill_(done, 0)
             if recurrent:
                 policy.reset(dones)
-            now = int(torch.minimum(count, quota).sum())  # one host sync per step, for the bar and the stop
-            bar.update(now - done_total)
-            done_total = now
+            done_total = int(torch.minimum(count, quota).sum())  # one host sync per step, for the stop
+            bar.update(1)
+            bar.set_postfix_str(f"{done_total}/{num_episodes} episodes", refresh=False)
     bar.close()
     wall = time.perf_counter() - start
     return _summary(env, int(num_episodes), sums, flag_sums, time_sums, steps, wall)

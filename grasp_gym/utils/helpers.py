@@ -12,7 +12,7 @@ import re
 import numpy as np
 import torch
 
-from grasp_gym import GRASP_GYM_LOG_DIR
+from grasp_gym.config.checks import check_numbers
 
 _SCALARS = (bool, int, float, str, bytes, list, tuple, dict, set, type(None))
 
@@ -244,11 +244,6 @@ class _OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
-def log_root() -> str:
-    """Folder holding logs/<experiment>/<run>: $GRASP_GYM_LOG_DIR if set (tests, clusters), else <repo>/logs."""
-    return os.environ.get("GRASP_GYM_LOG_DIR") or GRASP_GYM_LOG_DIR
-
-
 def _positive_int(text: str) -> int:
     """argparse type: an integer >= 1."""
     try:
@@ -293,6 +288,11 @@ def get_args(custom_parameters: list[dict] | None = None, argv: list[str] | None
     parser.add_argument("--resume", action="store_true", default=False, help="resume from a checkpoint")
     parser.add_argument("--load_run", type=str, default=None, help="run folder to load (-1 = latest)")
     parser.add_argument("--checkpoint", type=int, default=None, help="checkpoint iteration (-1 = latest)")
+    parser.add_argument("--checkpoint_path", type=str, default=None, metavar="FILE",
+                        help="a checkpoint file of any name and place (in place of --load_run/--checkpoint); "
+                             "train.py resumes from it")
+    parser.add_argument("--verbose", action="store_true", default=False,
+                        help="also print warp's per-module compile/load lines")
     parser.add_argument("--set", dest="overrides", action="append", type=_override_arg, default=[],
                         metavar="SECTION.FIELD=VALUE", help="override a config field (train.* for the train cfg)")
     for param in custom_parameters or []:
@@ -334,52 +334,16 @@ def update_cfg_from_args(env_cfg, train_cfg, args):
         for name in ("experiment_name", "run_name", "checkpoint"):
             if getattr(args, name, None) is not None:
                 setattr(runner, name, getattr(args, name))
+        if getattr(args, "checkpoint_path", None):
+            runner.resume_path = args.checkpoint_path
         if getattr(args, "resume", False):
             runner.resume = True
         load_run = getattr(args, "load_run", None)
         if load_run is not None:
             runner.load_run = -1 if str(load_run) == "-1" else load_run
     apply_overrides(env_cfg, train_cfg, getattr(args, "overrides", None))
+    check_numbers(env_cfg, train_cfg)  # a NaN scale or a negative dt fails here, before anything is built
     return env_cfg, train_cfg
-
-
-# ----------------------------------------------------------------------------------------------- checkpoints
-def model_iterations(run_dir: str) -> dict[int, str]:
-    """Map iteration -> file name of the model_<it>.pt files in run_dir."""
-    found = {}
-    for name in os.listdir(run_dir):
-        match = re.fullmatch(r"model_(\d+)\.pt", name)
-        if match and os.path.isfile(os.path.join(run_dir, name)):
-            found[int(match.group(1))] = name
-    return found
-
-
-def get_load_path(root: str, load_run: int | str = -1, checkpoint: int = -1) -> str:
-    """Path of model_<checkpoint>.pt in run load_run of root (-1 = latest run with a model / highest iteration)."""
-    if str(load_run) == "-1":
-        runs = sorted(d for d in os.listdir(root) if os.path.isdir(os.path.join(root, d))) \
-            if os.path.isdir(root) else []
-        if not runs:
-            raise FileNotFoundError(f"no runs in {root}")
-        # a run that crashed before its first save has no model: take the latest one that has
-        with_models = [d for d in runs if model_iterations(os.path.join(root, d))]
-        if not with_models:
-            raise FileNotFoundError(f"no model_*.pt in any of the {len(runs)} runs in {root}")
-        run_dir = os.path.join(root, with_models[-1])
-    else:
-        run_dir = load_run if os.path.isabs(str(load_run)) else os.path.join(root, str(load_run))
-        if not os.path.isdir(run_dir):
-            available = sorted(os.listdir(root)) if os.path.isdir(root) else []
-            raise FileNotFoundError(f"run {load_run!r} not found: no folder {run_dir} "
-                                    f"(runs in {root}: {', '.join(available) or 'none'})")
-    models = model_iterations(run_dir)
-    if not models:
-        raise FileNotFoundError(f"no model_*.pt in {run_dir}")
-    it = max(models) if int(checkpoint) == -1 else int(checkpoint)
-    if it not in models:
-        raise FileNotFoundError(f"no model_{it}.pt in {run_dir} (saved iterations: "
-                                f"{', '.join(map(str, sorted(models)))})")
-    return os.path.join(run_dir, models[it])
 
 
 # ----------------------------------------------------------------------------------------------- rsl-rl dict

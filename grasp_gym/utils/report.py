@@ -143,7 +143,7 @@ def readme_text(runs: dict, energy_md: str | None = None, notes_md: str | None =
     lines = ["# Results: the paper's 2×2 experiment on our stack", "",
              "Every number here is read from `runs/*/` beside this page (written by `scripts/experiment.py`; "
              "each run's `train_cfg.yaml`, `env_cfg.yaml` and `meta.json` hold its settings); "
-             "regenerate this page with `python scripts/experiment.py report --results_dir <this folder>`.", ""]
+             "regenerate this page with `python scripts/experiment.py report --out <this folder>`.", ""]
     if notes_md:
         lines += [notes_md.strip(), ""]
     lines += [

@@ -11,13 +11,13 @@ import yaml
 from rsl_rl.utils import resolve_callable
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
+from grasp_gym.paths import log_root as default_log_root
+from grasp_gym.rl.checkpoints import find_checkpoint
 from grasp_gym.utils.helpers import (
     _fields,
     _is_section,
     class_to_dict,
     get_args,
-    get_load_path,
-    log_root as default_log_root,
     parse_device,
     set_seed,
     train_cfg_to_runner_dict,
@@ -129,7 +129,7 @@ class TaskRegistry:
         return env, env_cfg
 
     def make_alg_runner(self, env, name: str | None = None, args=None, train_cfg=None, log_root="default") -> tuple:
-        """Build the rsl-rl runner for env (log_root None = no logs, "default" = helpers.log_root()/<experiment>,
+        """Build the rsl-rl runner for env (log_root None = no logs, "default" = paths.log_root()/<experiment>,
         i.e. $GRASP_GYM_LOG_DIR or the repo's logs/); returns (runner, train_cfg)."""
         args = _default_args() if args is None else args
         if train_cfg is None:
@@ -151,21 +151,23 @@ class TaskRegistry:
                 log_dir, suffix = f"{base}-{suffix}", suffix + 1
             if log_root != "default":
                 experiment_root = root
-        # resolve the checkpoint before writing anything, so a missing one leaves no empty run folder
+        # find and load the checkpoint before writing anything, so a missing, unsafe or unfitting one leaves no
+        # empty run folder behind
         resume_path = None
         if runner_cfg.resume:
-            resume_path = get_load_path(experiment_root, runner_cfg.load_run, runner_cfg.checkpoint)
+            resume_path = runner_cfg.resume_path or find_checkpoint(experiment_root, runner_cfg.load_run,
+                                                                    runner_cfg.checkpoint)
             runner_cfg.resume_path = resume_path
-        if log_dir is not None:
-            self._write_run_dir(log_dir, env, train_cfg, resume_path)
         runner_class = resolve_callable(train_cfg.runner_class_name)
         runner = runner_class(env, train_cfg_to_runner_dict(train_cfg), log_dir, device=parse_device(args.rl_device))
         if hasattr(runner, "add_git_repo_to_log"):
             runner.add_git_repo_to_log(GRASP_GYM_ROOT_DIR)  # the run's git diff covers our code too
         if resume_path is not None:
             print(f"Loading model from: {resume_path}")
-            runner.load(resume_path)
-            print(f"Resuming at iteration {getattr(runner, 'current_learning_iteration', '?')}")
+            runner.load(resume_path, map_location=parse_device(args.rl_device))
+            print(f"Resuming after iteration {runner.current_learning_iteration}")
+        if log_dir is not None:
+            self._write_run_dir(log_dir, env, train_cfg, resume_path)
         return runner, train_cfg
 
     @staticmethod

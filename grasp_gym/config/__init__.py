@@ -1,0 +1,1 @@
+"""Config machinery: checks on the numbers of a finished config."""
