@@ -198,6 +198,46 @@ def readme_text(runs: dict, energy_md: str | None = None, notes_md: str | None =
     return "\n".join(lines)
 
 
+def _first(run: dict, threshold: float) -> dict | None:
+    """The first row at or above a grasp rate: checkpoint evaluations where the run has them, else training."""
+    if run.get("curve"):
+        return first_reaching(run["curve"], "Eval/grasp", threshold, window=1)
+    return first_reaching(run["rows"], "Success/grasp", threshold)
+
+
+def summary_rows(runs: dict) -> list:
+    """One flat row per run (the published numbers of an experiment): settings, final evaluation, time to 50 / 90 %."""
+    rows = []
+    for task, task_runs in sorted(runs.items()):
+        for run in task_runs:
+            meta, last, ev = run["meta"], run["rows"][-1], run["eval"] or {}
+            low, high = ev.get("grasp_ci") or (None, None)
+            row = {"task": task, "label": LABELS.get(task, task), "seed": meta.get("seed"), "card": meta.get("card"),
+                   "concurrent_runs": meta.get("concurrent_runs", 1), "iterations": int(last["iteration"]) + 1,
+                   "env_steps": int(last["env_steps"]), "train_wall_s": last["wall_s"],
+                   "episodes": ev.get("episodes"), "grasp_rate": ev.get("grasp_rate"), "grasp_ci_low": low,
+                   "grasp_ci_high": high, "lift_rate": ev.get("lift_rate"),
+                   "first_source": "eval" if run.get("curve") else "train"}
+            for threshold in (0.5, 0.9):
+                hit = _first(run, threshold)
+                row[f"first_{int(100 * threshold)}_iteration"] = None if hit is None else int(hit["iteration"])
+                row[f"first_{int(100 * threshold)}_wall_s"] = None if hit is None else hit["wall_s"]
+            rows.append(row)
+    return rows
+
+
+def write_summary(runs: dict, folder: str) -> list:
+    """summary.csv and summary.json (the same rows) in folder; returns their paths."""
+    from grasp_gym.utils.run_logs import write_csv
+
+    rows = summary_rows(runs)
+    paths = [os.path.join(folder, "summary.csv"), os.path.join(folder, "summary.json")]
+    write_csv(rows, paths[0])
+    with open(paths[1], "w") as f:
+        json.dump({"runs": rows}, f, indent=1)
+    return paths
+
+
 def write_report(results_dir: str) -> str:
     """Draw the three figures and write README.md under results_dir; return the README path."""
     runs = load_runs(os.path.join(results_dir, "runs"))
@@ -217,6 +257,7 @@ def write_report(results_dir: str) -> str:
     energy = open(energy_path).read() if os.path.isfile(energy_path) else None
     notes_path = os.path.join(results_dir, "notes.md")  # hand-written context, kept when the page is redrawn
     notes = open(notes_path).read() if os.path.isfile(notes_path) else None
+    write_summary(runs, results_dir)
     path = os.path.join(results_dir, "README.md")
     with open(path, "w") as f:
         f.write(readme_text(runs, energy, notes))
