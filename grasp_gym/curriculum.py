@@ -2,7 +2,8 @@
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import torch
 
@@ -10,10 +11,11 @@ import torch
 class Curriculum:
     """Stage schedule w(t) over reward terms and a per-env dead-zone detector; see docs/curriculum.md.
 
-    Call ``step(d_mid, grasped)`` once per env step before the reward is computed, then read ``weights``
+    Call ``step(d_mid, grasped, t)`` once per env step before the reward is computed (t = the index of the env
+    step, the env's common_step_counter: the curriculum keeps no clock of its own), then read ``weights``
     (term -> Tensor[num_envs]); call ``reset(env_ids)`` for finished episodes and put ``log()`` in extras["log"].
-    ``step`` is ``advance()`` (host: step counter, stage row) + ``update(d_mid, grasped)`` (device only, no
-    Python state, so an env can record it in a CUDA graph); every tensor is updated in place for the same reason.
+    ``step`` is ``advance(t)`` (host: stage row) + ``update(d_mid, grasped)`` (device only, no Python state, so an
+    env can record it in a CUDA graph); every tensor is updated in place for the same reason. BaseTask owns it.
     """
 
     def __init__(self, cfg: Any, term_names: Sequence[str], num_envs: int, device: str | torch.device = "cpu"):
@@ -52,10 +54,16 @@ class Curriculum:
         self.stage_weights = torch.tensor(rows, dtype=torch.float32, device=self.device)  # [n_stages, n_terms]
         self.stage_deltas = self.stage_weights[1:] - self.stage_weights[:-1]  # [n_stages-1, n_terms]
 
-        # dead-zone parameters: one gain per term (align_gain, grasp_gain or 1.0)
-        self.dz_near = float(getattr(dz, "near", 0.0))
-        self.dz_rise = float(getattr(dz, "rise", 0.0))
-        self.dz_margin = float(getattr(dz, "margin", 0.0))
+        # dead-zone parameters: one gain per term (align_gain, grasp_gain or 1.0); the distance thresholds belong to
+        # the task (its distance signal), so a task that enables the dead zone sets them
+        if self.dz_enabled:
+            missing = [k for k in ("near", "rise", "margin") if getattr(dz, k, None) is None]
+            if missing:
+                raise ValueError(f"curriculum.dead_zone is enabled but the task sets no {', '.join(missing)} "
+                                 "(distance thresholds of its dead-zone signal, m)")
+        self.dz_near = float(getattr(dz, "near", None) or 0.0)
+        self.dz_rise = float(getattr(dz, "rise", None) or 0.0)
+        self.dz_margin = float(getattr(dz, "margin", None) or 0.0)
         self.dz_hold = int(getattr(dz, "hold_steps", 0))
         gains = [1.0] * n_terms
         if self.dz_enabled:
@@ -79,8 +87,7 @@ class Curriculum:
         self._window_episodes = torch.zeros((), device=dev)
         self._last_entries = torch.zeros((), device=dev)  # reported again when no episode finished in a window
 
-        self.t = 0  # env steps taken so far (host int); the step being computed has index t before step() returns
-        self._t_weights = 0  # t at which the current weights were computed
+        self._t_weights = 0  # the env step whose scheduled weights the stage row holds
         self._stage_row = self.stage_weights[0].clone()  # scheduled weights of step _t_weights, [n_terms]
         self._row_key = None  # (stage, blend fractions) that _stage_row holds: copy only when it changes
         self._set_stage_row(0)
@@ -132,19 +139,19 @@ class Curriculum:
         return base * torch.where(self.in_dead_zone[None, :], self.dz_gains, torch.ones_like(self.dz_gains))
 
     # ---- per-step API ----------------------------------------------------------------------------------------
-    def step(self, d_mid: torch.Tensor, grasped: torch.Tensor) -> None:
-        """Advance one env step: dead zone from d_mid (Tensor[num_envs], m) and grasped (bool), then weights."""
-        self.advance()
+    def step(self, d_mid: torch.Tensor | None, grasped: torch.Tensor | None, t: int) -> None:
+        """Env step t: dead zone from d_mid (Tensor[num_envs], m) and grasped (bool), then weights."""
+        self.advance(t)
         self.update(d_mid, grasped)
 
-    def advance(self) -> None:
-        """Host half of a step: the step counter and the stage row of the step being computed."""
-        self._t_weights = self.t
-        self._set_stage_row(self.t)
-        self.t += 1
+    def advance(self, t: int) -> None:
+        """Host half of env step t (0-based): the stage row of that step."""
+        self._t_weights = int(t)
+        self._set_stage_row(self._t_weights)
 
-    def update(self, d_mid: torch.Tensor, grasped: torch.Tensor) -> None:
-        """Device half of a step (after advance): dead zone from d_mid (m) and grasped, then the weights."""
+    def update(self, d_mid: torch.Tensor | None, grasped: torch.Tensor | None) -> None:
+        """Device half of a step (after advance): dead zone from d_mid (m) and grasped, then the weights; the signals
+        are read only with the dead zone on (None otherwise)."""
         if self.dz_enabled:
             self._update_dead_zone(d_mid.to(self.device, torch.float32), grasped.to(self.device, torch.bool))
         self._weights_tensor.copy_(self._compute_weights())
@@ -226,15 +233,9 @@ class Curriculum:
             self._window_episodes.zero_()
         return out
 
-    # ---- checkpointing ---------------------------------------------------------------------------------------
-    def state_dict(self) -> dict[str, Any]:
-        """What a resumed run needs to continue in the right stage: the step counter (and the schedule, to check)."""
-        return {"t": int(self.t), "until": [None if math.isinf(u) else int(u) for u in self.until]}
-
-    def load_state_dict(self, state: dict[str, Any]) -> None:
-        """Restore the step counter; per-env dead-zone state starts fresh."""
-        self.t = int(state["t"])
-        self._t_weights = self.t  # until the next step(), report the step that comes next
-        self._set_stage_row(self.t)
+    def start_at(self, t: int) -> None:
+        """Continue a resumed run at env step t: that step's stage row, per-env dead-zone state fresh."""
+        self._t_weights = int(t)
+        self._set_stage_row(self._t_weights)
         self.reset(torch.arange(self.num_envs, device=self.device), record=False)
         self._weights_tensor.copy_(self._compute_weights())

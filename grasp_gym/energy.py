@@ -6,8 +6,8 @@ See docs/energy.md for the formulas, the assumptions and the hand check of the p
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
-from typing import Sequence
 
 import torch
 

@@ -2,37 +2,34 @@
 
 python scripts/benchmark.py                      # CUDA if present: 8192 and 32768 envs
 python scripts/benchmark.py --device cpu         # 8, 64, 256 envs on the CPU
-Writes <card>_<date>.json and .md (the card from torch.cuda.get_device_name() or "cpu") under
-$GRASP_GYM_LOG_DIR/benchmarks/ (default: the repo's logs/), or into --out (benchmarks/ to publish); a second run of the
-same card and day writes <card>_<date>_2.json|md instead of overwriting the first.
+Writes <date>_<card>.json and .md (the card a slug of torch.cuda.get_device_name(), e.g. h100-80gb-hbm3, or "cpu")
+under $GRASP_GYM_LOG_DIR/benchmarks/ (default: the repo's logs/), or into --out (benchmarks/ to publish); a page of the
+same card and day is replaced only with --force.
 """
 import argparse
 import datetime
 import json
 import os
-import statistics
 import sys
 import tempfile
-import time
 
 import torch
 
 import grasp_gym.envs  # noqa: F401  (registers the tasks)
-from grasp_gym.benchmarking import (
-    markdown_report,
+from grasp_gym.config.overrides import apply_overrides
+from grasp_gym.lab.bench_env import (
     measure_env_step,
     measure_fresh_step,
     measure_graph_agreement,
     measure_raw_physics,
     measure_soak,
     measure_step_parts,
-    measure_training,
-    measure_update,
 )
-from grasp_gym.modules.spiking import benchmark_forward
-from grasp_gym.paths import log_root
-from grasp_gym.utils.task_registry import task_registry
-
+from grasp_gym.lab.bench_inference import ann_forward_ms, benchmark_forward
+from grasp_gym.lab.bench_report import markdown_report
+from grasp_gym.lab.bench_train import measure_training, measure_update
+from grasp_gym.paths import log_root, refuse_existing
+from grasp_gym.registry import task_registry
 
 SECTIONS = ("physics", "env", "graph", "parts", "inference", "train", "update", "soak", "compile")
 
@@ -50,6 +47,7 @@ def parse_args(argv=None):
     p.add_argument("--graph_steps", type=int, default=None, help="steps of the recorded-vs-eager check")
     p.add_argument("--sections", default=",".join(SECTIONS))
     p.add_argument("--out", default=None, help="folder of the JSON and Markdown (default <log root>/benchmarks)")
+    p.add_argument("--force", action="store_true", help="replace the page of the same card and day")
     args = p.parse_args(argv)
     args.out = args.out or os.path.join(log_root(), "benchmarks")
     cuda = args.device.startswith("cuda")
@@ -69,13 +67,17 @@ def parse_args(argv=None):
 
 
 def make_env(task, num_envs, device, overrides=()):
-    """A registered task's env with num_envs worlds on device."""
-    from grasp_gym.utils.helpers import apply_overrides
-
+    """A registered task's env with num_envs worlds on device, and its train config."""
     env_cfg, train_cfg = task_registry.get_cfgs(task)
     env_cfg.env.num_envs = num_envs
     apply_overrides(env_cfg, train_cfg, list(overrides))
-    return task_registry.get_task_class(task)(cfg=env_cfg, sim_device=device), train_cfg
+    return task_registry.make_env(task, env_cfg, device), train_cfg
+
+
+def card_slug(card: str) -> str:
+    """'NVIDIA H100 80GB HBM3' -> 'h100-80gb-hbm3' (the card part of a benchmark page's name)."""
+    words = card.lower().replace("nvidia", " ").split()
+    return "-".join("".join(c for c in w if c.isalnum()) for w in words) or "cpu"
 
 
 def card_name(device: str) -> str:
@@ -84,14 +86,20 @@ def card_name(device: str) -> str:
 
 
 def main(argv=None) -> int:
+    """Run the chosen sections for every env count, saving the JSON and Markdown after each; returns the exit code."""
     args = parse_args(argv)
     sections = set(args.sections.split(","))
     card = card_name(args.device)
     results = {"card": card, "device": args.device, "date": datetime.date.today().isoformat(),
                "task": args.task, "torch": torch.__version__, "sections": sorted(sections),
                "argv": sys.argv[1:] if argv is None else list(argv), "runs": []}
+    stem = os.path.join(args.out, f"{results['date']}_{card_slug(card)}")
+    try:
+        refuse_existing([stem + ".json", stem + ".md"], args.force)
+    except FileExistsError as err:
+        print(f"benchmark.py: error: {err}", file=sys.stderr)
+        return 2
     os.makedirs(args.out, exist_ok=True)
-    stem = _free_stem(os.path.join(args.out, f"{card.replace(' ', '_')}_{results['date']}"))
     for n in args.num_envs:
         row = {"num_envs": n}
         results["runs"].append(row)  # filled section by section and saved after each: a killed run keeps them
@@ -108,8 +116,8 @@ def main(argv=None) -> int:
             _save(stem, results)
         if "graph" in sections and n == args.num_envs[0]:
             del env  # the check builds its own envs (same seed): free this one's memory meanwhile
-            build = lambda capture: make_env(args.task, n, args.device,  # noqa: E731
-                                             [f"sim.capture_env_step={str(capture).lower()}"])[0]
+            build = lambda capture, n=n: make_env(args.task, n, args.device,  # noqa: E731
+                                                  [f"sim.capture_env_step={str(capture).lower()}"])[0]
             row["graph_agreement"] = measure_graph_agreement(build, args.graph_steps)
             _save(stem, results)
             env, train_cfg = make_env(args.task, n, args.device)
@@ -121,7 +129,7 @@ def main(argv=None) -> int:
             row["snn_forward_ms_eager"] = benchmark_forward({**snn, "compile": False}, n, args.device)
             if args.device.startswith("cuda"):
                 row["snn_forward_ms_compiled"] = benchmark_forward({**snn, "compile": True}, n, args.device)
-            row["ann_forward_ms"] = _ann_forward_ms(env, n, args.device)
+            row["ann_forward_ms"] = ann_forward_ms(env.num_obs, env.num_actions, n, args.device)
             if "env_step_ms" in row:
                 best = row.get("snn_forward_ms_compiled", row["snn_forward_ms_eager"])
                 row["snn_inference_share"] = best / (row["env_step_ms"] + best)
@@ -156,41 +164,12 @@ def main(argv=None) -> int:
     return 0
 
 
-def _free_stem(stem: str) -> str:
-    """<stem>, or <stem>_2, _3, ... when a run of the same card and day already wrote its files (never overwritten)."""
-    candidate, n = stem, 1
-    while os.path.exists(candidate + ".json") or os.path.exists(candidate + ".md"):
-        n += 1
-        candidate = f"{stem}_{n}"
-    return candidate
-
-
 def _save(stem: str, results: dict) -> None:
     """Write <stem>.json and <stem>.md with what has been measured so far."""
     with open(stem + ".json", "w") as f:
         json.dump(results, f, indent=1)
     with open(stem + ".md", "w") as f:
         f.write(markdown_report(results))
-
-
-def _ann_forward_ms(env, batch, device):
-    """ms per forward of the ANN baseline (18-256-7 ReLU MLP of rsl-rl)."""
-    from rsl_rl.modules import MLP
-
-    mlp = MLP(env.num_obs, env.num_actions, [256], "relu").to(device)
-    x = torch.randn(batch, env.num_obs, device=device)
-    times = []
-    with torch.inference_mode():
-        for i in range(60):
-            if device.startswith("cuda"):
-                torch.cuda.synchronize()
-            t = time.perf_counter()
-            mlp(x)
-            if device.startswith("cuda"):
-                torch.cuda.synchronize()
-            if i >= 10:
-                times.append((time.perf_counter() - t) * 1e3)
-    return statistics.median(times)
 
 
 if __name__ == "__main__":

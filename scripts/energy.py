@@ -16,18 +16,12 @@ import os
 import sys
 
 from grasp_gym import energy as E
-
-
-class _Parser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are a single line on stderr (exit 2)."""
-
-    def error(self, message):
-        self.exit(2, f"{self.prog}: error: {message}\n")
+from grasp_gym.cli import OneLineParser
 
 
 def build_parser() -> argparse.ArgumentParser:
     """Command-line interface: one mode flag plus shared options."""
-    p = _Parser(prog="energy.py", description="Theoretical inference energy of the SNN and ANN policies.")
+    p = OneLineParser(prog="energy.py", description="Theoretical inference energy of the SNN and ANN policies.")
     modes = p.add_mutually_exclusive_group()
     modes.add_argument("--paper", action="store_true", help="reproduce the paper's table from its own inputs")
     modes.add_argument("--task", default=None, help="SNN task whose trained policy is measured (e.g. franka_grasp_snn)")
@@ -35,8 +29,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--checkpoint", type=int, default=-1, help="SNN checkpoint iteration (default: the last)")
     p.add_argument("--ann_task", default=None, help="ANN task (default: --task with _snn -> _ann)")
     p.add_argument("--ann_load_run", default=None, help="ANN run folder (default: the latest)")
-    p.add_argument("--num_envs", type=int, default=None, help="envs rolled out to measure rates (default 8192 on "
-                   "CUDA, 64 on the CPU)")
+    p.add_argument("--num_envs", type=int, default=None, help="envs rolled out to measure rates (default: the task's, "
+                   "env.cpu_num_envs on the CPU)")
     p.add_argument("--steps", type=int, default=100, help="decisions rolled out to measure rates")
     p.add_argument("--batch", type=int, default=8192, help="B of the energy formulas (the paper's 8192)")
     p.add_argument("--device", default=None, help="cpu | cuda:N (default: cuda:0 if available)")
@@ -92,7 +86,7 @@ def run_paper(args) -> dict:
 def run_task(args) -> dict:
     """Measure r, r_mem (SNN) and r_in, r_out (ANN) on rollouts of trained policies; print both tables and write
     them as energy.md and energy.json beside the SNN checkpoint (or into --out)."""
-    from grasp_gym.energy_measure import checkpoint_of, measure_trained_pair
+    from grasp_gym.lab.energy_measure import checkpoint_of, measure_trained_pair
     from grasp_gym.paths import outputs_beside, refuse_existing
 
     folder = outputs_beside(checkpoint_of(args.task, args.load_run, args.checkpoint), args.out)

@@ -1,10 +1,12 @@
-"""The paper's 2x2 comparison (SNN/ANN x CRL/vanilla): train, evaluate, collect logs, draw, write results/README.md.
+"""The paper's 2x2 comparison (SNN/ANN x CRL/vanilla): train, evaluate, collect logs, draw the experiment's page.
 
 python scripts/experiment.py run --seeds 1 2 --max_iterations 300 [--parallel 4] [--out DIR] [--force]
-python scripts/experiment.py report --out DIR       # redraw DIR's figures and README.md from DIR/runs/
+python scripts/experiment.py report --runs DIR --out PAGE   # the page (README, figures, summary) of DIR's runs
 
-A run writes under $GRASP_GYM_LOG_DIR/experiments/<date>_<time>/ (default: the repo's logs/) unless --out names a
-folder (results/<name>/ to publish one); runs already in that folder are replaced only with --force.
+A run writes its runs (configs, TensorBoard CSVs, checkpoints) and its page under
+$GRASP_GYM_LOG_DIR/experiments/<date>_<time>/ (default: the repo's logs/), or into --out; runs already in that folder
+are replaced only with --force. To publish, draw the page into results/<date>_<card>_<what>/ with report: it keeps
+the README, the figures and summary.csv/json, and no raw runs.
 """
 import argparse
 import glob
@@ -18,10 +20,10 @@ import tempfile
 import time
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
-from grasp_gym.rl.checkpoints import model_iterations
+from grasp_gym.lab.report import write_report
+from grasp_gym.lab.run_logs import scalar_rows, write_csv
 from grasp_gym.paths import log_root
-from grasp_gym.utils.report import write_report
-from grasp_gym.utils.run_logs import scalar_rows, write_csv
+from grasp_gym.rl.checkpoints import model_iterations
 
 TASKS = ["franka_grasp_snn", "franka_grasp_ann", "franka_grasp_snn_vanilla", "franka_grasp_ann_vanilla"]
 SCRIPTS = os.path.join(GRASP_GYM_ROOT_DIR, "scripts")
@@ -42,8 +44,9 @@ def parse_args(argv=None):
     run.add_argument("--set", dest="overrides", action="append", default=[], help="passed to train.py")
     run.add_argument("--out", default=None, help="results folder (default: a new one under the log root)")
     run.add_argument("--force", action="store_true", help="replace runs of the same task and seed in --out")
-    report = sub.add_parser("report", help="redraw the figures and README of a results folder from its runs/")
-    report.add_argument("--out", required=True, help="the results folder")
+    report = sub.add_parser("report", help="draw the page (README, figures, summary) of an experiment's runs")
+    report.add_argument("--runs", default=None, help="the experiment folder holding runs/ (default: --out)")
+    report.add_argument("--out", required=True, help="the folder of the page (e.g. results/<date>_<card>_<what>)")
     args = p.parse_args(argv)
     if args.mode == "run":
         if args.parallel < 1 or args.max_iterations < 1 or args.eval_episodes < 1:
@@ -61,14 +64,13 @@ def parse_args(argv=None):
 
 def _registered_tasks():
     import grasp_gym.envs  # noqa: F401
-
-    from grasp_gym.utils.task_registry import task_registry
+    from grasp_gym.registry import task_registry
 
     return task_registry.task_names
 
 
 def _experiment_name(task):
-    from grasp_gym.utils.task_registry import task_registry
+    from grasp_gym.registry import task_registry
 
     return task_registry.get_cfgs(task)[1].runner.experiment_name
 
@@ -145,7 +147,7 @@ def train_all(args, stamp):
 
 
 def collect(args, task, seed, run_name):
-    """Copy one run's CSV, configs and final checkpoint into results/runs/<task>_seed<seed>/.
+    """Copy one run's CSV, configs and final checkpoint into <out>/runs/<task>_seed<seed>/.
 
     Returns (run_dir, out, checkpoint file name)."""
     matches = sorted(glob.glob(os.path.join(log_root(), _experiment_name(task), f"*_{run_name}")))
@@ -216,7 +218,7 @@ def _git_commit() -> str | None:
 
 
 def measure_energy(args, run_dirs: dict) -> None:
-    """scripts/energy.py on the SNN+CRL and ANN+CRL runs of the lowest seed that has both -> results/energy.md|json."""
+    """scripts/energy.py on the SNN+CRL and ANN+CRL runs of the lowest seed that has both -> <out>/energy.md|json."""
     seeds = sorted(s for (t, s) in run_dirs if t == "franka_grasp_snn" and ("franka_grasp_ann", s) in run_dirs)
     if not seeds:
         return
@@ -227,6 +229,7 @@ def measure_energy(args, run_dirs: dict) -> None:
 
 
 def main(argv=None) -> int:
+    """Run (train, evaluate, measure energy) and/or draw the page; returns the exit code."""
     args = parse_args(argv)
     if args.mode == "run":
         stamp = time.strftime("%m%d%H%M")
@@ -239,7 +242,7 @@ def main(argv=None) -> int:
         print(f"[experiment] results go to {args.out}")
         done, concurrent = train_all(args, stamp)
         collected = {}
-        for task, seed, run_name, code, _ in done:
+        for task, seed, run_name, _code, _ in done:
             try:
                 collected[(task, seed)] = collect(args, task, seed, run_name)
             except FileNotFoundError as err:
@@ -250,7 +253,7 @@ def main(argv=None) -> int:
         except subprocess.CalledProcessError as err:
             print(f"[experiment] energy: {err}", file=sys.stderr)
     try:
-        print(f"[experiment] wrote {write_report(args.out)}")
+        print(f"[experiment] wrote {write_report(args.out, getattr(args, 'runs', None))}")
     except FileNotFoundError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -2,7 +2,7 @@
 # Install grasp_gym (editable) with the exact versions the tests ran with (constraints.txt).
 #   bash scripts/install.sh            # the package
 #   bash scripts/install.sh test       # + test extras (pytest, ruff, onnx, onnxruntime, imageio, nir, matplotlib)
-#   bash scripts/install.sh test --latest   # the newest versions setup.py's ranges allow (CI's drift check)
+#   bash scripts/install.sh test --latest   # the newest versions pyproject.toml's ranges allow (CI's drift check)
 # Keeps an existing torch (e.g. your CUDA build); where none is installed it installs torch==2.13.0 first, so pip
 # does not pull a multi-GB CUDA build on a CPU-only machine. torch is never upgraded or pinned by this script.
 set -euo pipefail

@@ -15,23 +15,23 @@ import json
 import os
 import sys
 
-from grasp_gym.rl.checkpoints import find_checkpoint
-from grasp_gym.utils.export import DEFAULT_FORMATS, parse_formats
-from grasp_gym.paths import log_root, outputs_beside, refuse_existing
-from grasp_gym.utils.helpers import _positive_int, get_args, update_cfg_from_args
-from grasp_gym.utils.video import select_gl_backend
+from grasp_gym import cli
+from grasp_gym.eval.export import DEFAULT_FORMATS, parse_formats
+from grasp_gym.eval.video import select_gl_backend
+from grasp_gym.paths import outputs_beside, refuse_existing
 
 PLAY_EPISODES = 1000  # episodes evaluated on a GPU; on the CPU one per env (env.cpu_num_envs), under a minute
-PLAY_NUM_ENVS = 1000  # worlds on a GPU; on the CPU the task's env.cpu_num_envs caps it (see update_cfg_from_args)
+PLAY_NUM_ENVS = 1000  # worlds on a GPU; on the CPU the task's env.cpu_num_envs caps it (config/device_defaults.py)
 
 PLAY_PARAMETERS = [
-    {"name": "--episodes", "type": _positive_int, "default": None,
+    {"name": "--episodes", "type": cli.positive_int, "default": None,
      "help": f"episodes to evaluate (default {PLAY_EPISODES} on a GPU, one per env on the CPU)"},
     {"name": "--no_eval", "action": "store_true", "default": False,
      "help": "skip the evaluation (e.g. only --export or --video)"},
     {"name": "--video", "action": "store_true", "default": False, "help": "write an MP4 of the policy"},
-    {"name": "--video_envs", "type": _positive_int, "default": 1, "help": "worlds shown in the video, tiled"},
-    {"name": "--video_steps", "type": _positive_int, "default": None, "help": "decisions filmed (default 1 episode)"},
+    {"name": "--video_envs", "type": cli.positive_int, "default": 1, "help": "worlds shown in the video, tiled"},
+    {"name": "--video_steps", "type": cli.positive_int, "default": None,
+     "help": "decisions filmed (default 1 episode)"},
     {"name": "--export", "nargs": "?", "const": DEFAULT_FORMATS, "default": None, "metavar": "FORMATS",
      "help": f"export the actor into exported/<checkpoint>/ (comma list, default {DEFAULT_FORMATS})"},
     {"name": "--no_progress", "action": "store_true", "default": False, "help": "no progress bars"},
@@ -43,19 +43,6 @@ PLAY_PARAMETERS = [
      "help": "folder for every output (default: beside the checkpoint, or logs/play/ for a tracked one)"},
     {"name": "--force", "action": "store_true", "default": False, "help": "replace outputs that exist"},
 ]
-
-
-def resolve_checkpoint(args, train_cfg) -> str:
-    """Path of the checkpoint to play: --checkpoint_path, else found in the log root (FileNotFoundError saying where
-    it looked)."""
-    if args.checkpoint_path:
-        if not os.path.isfile(args.checkpoint_path):
-            raise FileNotFoundError(f"--checkpoint_path {args.checkpoint_path}: no such file")
-        return os.path.abspath(args.checkpoint_path)
-    root = os.path.join(log_root(), train_cfg.runner.experiment_name)
-    load_run = -1 if args.load_run is None else args.load_run
-    checkpoint = -1 if args.checkpoint is None else args.checkpoint
-    return find_checkpoint(root, load_run, checkpoint)
 
 
 def planned_outputs(args, out_dir: str, stem: str, episodes: int, formats: list) -> dict:
@@ -94,8 +81,8 @@ def evaluate_curve(env, runner, final_path: str, args, progress: bool) -> list:
 
     Success vs training progress of the deterministic policy; the final checkpoint is evaluated by play() after
     this and appended. The runner is left holding the final checkpoint."""
+    from grasp_gym.eval.evaluation import evaluate_policy
     from grasp_gym.rl.checkpoints import model_iterations
-    from grasp_gym.utils.evaluation import evaluate_policy
 
     run_dir = os.path.dirname(final_path)
     models = model_iterations(run_dir)
@@ -119,40 +106,35 @@ def play(args) -> dict | None:
         raise ValueError("--curve evaluates every checkpoint: it cannot go with --no_eval")
     progress = not args.no_progress
     backend = select_gl_backend() if args.video else None  # before anything imports mujoco
-    import grasp_gym.envs  # noqa: F401  (registers the tasks; imports mujoco)
-    from grasp_gym.sim import set_warp_verbose
-    from grasp_gym.utils.evaluation import evaluate_policy, format_table
-    from grasp_gym.utils.export import export_policy
-    from grasp_gym.utils.task_registry import task_registry
-    from grasp_gym.utils.video import make_renderer, record_video
+    from grasp_gym.eval.evaluation import evaluate_policy, format_table
+    from grasp_gym.eval.export import export_policy
+    from grasp_gym.eval.video import make_renderer, record_video
+    from grasp_gym.registry import task_registry
+    from grasp_gym.seeding import set_seed
 
-    set_warp_verbose(args.verbose)
-
-    env_cfg, train_cfg = task_registry.get_cfgs(args.task)
-    args.resume = False  # play loads the checkpoint itself, without creating a run folder
-    update_cfg_from_args(None, train_cfg, args)
-    path = resolve_checkpoint(args, train_cfg)
+    episodes_given, num_envs_given = args.episodes is not None, args.num_envs is not None
+    env_cfg, train_cfg = cli.configs_for(args)
+    path = cli.checkpoint_to_load(args, train_cfg)
     stem = os.path.splitext(os.path.basename(path))[0]
     on_cpu = str(args.sim_device).startswith("cpu")
-    cpu_default = args.episodes is None and on_cpu
-    if args.episodes is None:
-        args.episodes = min(env_cfg.env.cpu_num_envs, args.num_envs or env_cfg.env.cpu_num_envs) if on_cpu \
-            else PLAY_EPISODES
+    if not episodes_given:  # one episode per env on the CPU (under a minute), else PLAY_EPISODES
+        args.episodes = env_cfg.env.num_envs if on_cpu else PLAY_EPISODES
     outputs = planned_outputs(args, outputs_beside(path, args.out), stem, args.episodes, formats)
-    if args.num_envs is not None and args.num_envs > args.episodes:
-        print(f"[play] --num_envs {args.num_envs} > --episodes {args.episodes}: using {args.episodes} envs")
-        args.num_envs = args.episodes
-    if args.num_envs is None:
-        env_cfg.env.num_envs = min(PLAY_NUM_ENVS, args.episodes)
+    if num_envs_given and env_cfg.env.num_envs > args.episodes:
+        print(f"[play] --num_envs {env_cfg.env.num_envs} > --episodes {args.episodes}: using {args.episodes} envs")
+    env_cfg.env.num_envs = min(env_cfg.env.num_envs if (num_envs_given or on_cpu) else PLAY_NUM_ENVS, args.episodes)
     # an evaluation steps a few thousand times at most: ~0.5 ms saved a step does not repay ~25 s of compiling the
     # step on a fresh GPU (docs/performance.md); --set sim.compile_env_step=true still asks for it
-    env_cfg.sim.compile_env_step = False
-    env, env_cfg = task_registry.make_env(name=args.task, args=args, env_cfg=env_cfg)
+    if not any(item.startswith("sim.compile_env_step=") for item in args.overrides):
+        env_cfg.sim.compile_env_step = False
+    set_seed(train_cfg.seed)  # the same episodes at every call
+    env = task_registry.make_env(args.task, env_cfg, args.sim_device, args.headless)
     if args.video:
         if args.video_envs > env.num_envs:
             raise ValueError(f"--video_envs {args.video_envs} > the {env.num_envs} envs of this run")
         make_renderer(env, range(args.video_envs)).close()  # camera, size and GL fail now, not after the evaluation
-    runner, _ = task_registry.make_alg_runner(env=env, name=args.task, args=args, log_root=None)
+    train_cfg.runner.resume = False  # play loads the checkpoint itself, into a runner that writes nothing
+    runner = task_registry.make_runner(env, train_cfg, None, args.rl_device)
     print(f"[play] {args.task}: loading {path}")
     runner.load(path, map_location=str(args.rl_device))
     policy = runner.get_inference_policy(device=env.device)
@@ -164,7 +146,7 @@ def play(args) -> dict | None:
     result = None
     if not args.no_eval:
         rounds = -(-args.episodes // env.num_envs)
-        why = " (the CPU default: one episode per env; --episodes to change)" if cpu_default else ""
+        why = "" if episodes_given or not on_cpu else " (the CPU default: one episode per env; --episodes to change)"
         print(f"[play] evaluating {args.episodes} episodes{why} on {env.num_envs} envs ({env.device}), up to "
               f"{rounds} episode(s) per env of {env.max_episode_length} decisions")
         curve = evaluate_curve(env, runner, path, args, progress) if args.curve else None
@@ -180,7 +162,7 @@ def play(args) -> dict | None:
             print(f"[play] wrote {outputs['curve']}")
 
     if args.geometry:
-        from grasp_gym.utils.geometry_trace import format_trace, trace_geometry
+        from grasp_gym.envs.franka.geometry_trace import format_trace, trace_geometry
 
         trace = trace_geometry(env, policy)
         trace.update({"task": args.task, "checkpoint": path, "device": str(env.device)})
@@ -199,7 +181,7 @@ def play(args) -> dict | None:
 
 def main(argv=None) -> int:
     """Entry point with one-line errors for bad input."""
-    args = get_args(PLAY_PARAMETERS, argv=argv)
+    args = cli.parse_args(PLAY_PARAMETERS, argv)
     try:
         play(args)
     except (ValueError, KeyError, FileNotFoundError, OSError, RuntimeError) as err:

@@ -18,6 +18,7 @@ from benchmark import make_env  # noqa: E402  (the benchmark's env builder)
 
 
 def parse_args(argv=None):
+    """Command-line flags of the profile."""
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--task", default="franka_grasp_snn")
     p.add_argument("--num_envs", type=int, default=8192)
@@ -42,6 +43,7 @@ def is_warp_kernel(name: str) -> bool:
 
 
 def main(argv=None) -> int:
+    """Warm up, time and profile the step; print (and with --out write) the report."""
     args = parse_args(argv)
     env, _ = make_env(args.task, args.num_envs, args.device, args.overrides)
     cuda = env.device.type == "cuda"

@@ -4,8 +4,8 @@ import os
 import sys
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
+from grasp_gym.eval.video import select_gl_backend
 from grasp_gym.paths import log_root, refuse_existing
-from grasp_gym.utils.video import select_gl_backend
 
 
 def render(out: str, camera: str, width: int, height: int, distance: float | None, azimuth: float | None,

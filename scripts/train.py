@@ -5,11 +5,12 @@ import sys
 
 import torch
 
-import grasp_gym.envs  # noqa: F401  (registers the tasks)
-from grasp_gym.sim import set_warp_verbose
-from grasp_gym.utils.distributed import configure_distributed
-from grasp_gym.utils.helpers import get_args
-from grasp_gym.utils.task_registry import task_registry
+from grasp_gym import cli
+from grasp_gym.paths import log_root
+from grasp_gym.registry import task_registry
+from grasp_gym.rl.distributed import configure_distributed
+from grasp_gym.rl.run_folder import new_run_dir
+from grasp_gym.seeding import rank_seed, set_seed
 
 TRAIN_FLAGS = [
     {"name": "--distributed", "action": "store_true", "default": False,
@@ -17,28 +18,34 @@ TRAIN_FLAGS = [
 ]
 
 
-def train(args) -> str:
-    """Build the env and runner from args, learn for max_iterations, return the run folder."""
+def train(args) -> str | None:
+    """Build the env and runner from args, learn for max_iterations, return the run folder (None off rank 0)."""
+    dist = configure_distributed(args)  # before the configs: each rank's device decides its sizes
+    env_cfg, train_cfg = cli.configs_for(args)
+    runner_cfg = train_cfg.runner
     if args.checkpoint_path:
-        args.resume = True  # a checkpoint file to start from is a resume
-    dist = configure_distributed(args)
+        runner_cfg.resume = True  # a checkpoint file to start from is a resume
+    if runner_cfg.resume:
+        runner_cfg.resume_path = cli.checkpoint_to_load(args, train_cfg)
+    # each rank draws its own worlds (seed + rank); the drawn seed of seed -1 is what the run folder records
+    train_cfg.seed = set_seed(rank_seed(train_cfg.seed, dist.rank))
     print(f"[train] building {args.task}: warp compiles its kernels now on first use (minutes on a fresh machine, "
           "seconds once cached in ~/.cache/warp)")
-    env, _ = task_registry.make_env(name=args.task, args=args)
+    env = task_registry.make_env(args.task, env_cfg, args.sim_device, args.headless)
     # rsl-rl all-reduces gradients over ranks itself (WORLD_SIZE > 1); only rank 0 writes a run folder
-    runner, train_cfg = task_registry.make_alg_runner(env=env, name=args.task, args=args,
-                                                      log_root="default" if dist.is_main else None)
-    log_dir = runner.logger.log_dir
+    log_dir = new_run_dir(os.path.join(log_root(), runner_cfg.experiment_name), runner_cfg.run_name) \
+        if dist.is_main else None
+    runner = task_registry.make_runner(env, train_cfg, log_dir, args.rl_device)
     cpu_default = " (the CPU default; use --max_iterations to change)" if (
         args.max_iterations is None and str(env.device).startswith("cpu")) else ""
-    print(f"[train] {args.task}: {env.num_envs} envs on {env.device}, {train_cfg.runner.max_iterations} iterations"
+    print(f"[train] {args.task}: {env.num_envs} envs on {env.device}, {runner_cfg.max_iterations} iterations"
           f"{cpu_default}, logging to {log_dir}")
     try:
-        runner.learn(num_learning_iterations=train_cfg.runner.max_iterations, init_at_random_ep_len=True)
+        runner.learn(num_learning_iterations=runner_cfg.max_iterations, init_at_random_ep_len=True)
     except KeyboardInterrupt:
         saved = runner.saved_on_interrupt
         print(f"\n[train] interrupted: {f'saved {saved}' if saved else 'no iteration completed, nothing saved'}")
-        raise SystemExit(130)
+        raise SystemExit(130) from None
     if log_dir is not None:
         print(next_steps(args, os.path.join(log_dir, f"model_{runner.current_learning_iteration}.pt")))
     return log_dir
@@ -55,8 +62,7 @@ def next_steps(args, model_path: str) -> str:
 
 def main(argv=None) -> int:
     """Entry point with one-line errors for bad input."""
-    args = get_args(TRAIN_FLAGS, argv=argv)
-    set_warp_verbose(args.verbose)
+    args = cli.parse_args(TRAIN_FLAGS, argv)
     try:
         train(args)
     except (ValueError, KeyError, FileNotFoundError, OSError) as err:  # CheckpointError is a ValueError

@@ -22,10 +22,9 @@ from itertools import chain
 
 import torch
 import torch.nn as nn
-from tensordict import TensorDict
-
 from rsl_rl.algorithms import PPO
 from rsl_rl.modules import EmpiricalNormalization
+from tensordict import TensorDict
 
 # Bounds and factors of rsl-rl's adaptive schedule (rsl_rl/algorithms/ppo.py, rsl-rl-lib 5.5)
 _LR_MIN, _LR_MAX, _LR_FACTOR = 1e-5, 1e-2, 1.5

@@ -12,7 +12,7 @@ from grasp_gym.envs.franka.franka_grasp_config import (
 )
 from grasp_gym.envs.franka.franka_reach import FrankaReach
 from grasp_gym.envs.franka.franka_reach_config import FrankaReachCfg, FrankaReachCfgPPO
-from grasp_gym.utils.task_registry import task_registry
+from grasp_gym.registry import task_registry
 
 task_registry.register("franka_grasp_snn", FrankaGrasp, FrankaGraspCfg(), FrankaGraspCfgPPO())
 task_registry.register("franka_grasp_ann", FrankaGrasp, FrankaGraspCfg(), FrankaGraspAnnCfgPPO())

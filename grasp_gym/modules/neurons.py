@@ -7,7 +7,6 @@ An N-LIF neuron integrates the same way but never spikes. Both start from v = 0 
 """
 
 import math
-from typing import Optional, Tuple
 
 import torch
 import torch.nn as nn
@@ -86,7 +85,7 @@ class LIFNeurons(nn.Module):
         # Export copies switch this off: TorchScript/ONNX see only the exact Heaviside
         self.use_surrogate = True
 
-    def forward(self, current: torch.Tensor, record: bool = False) -> Tuple[torch.Tensor, Optional[torch.Tensor]]:
+    def forward(self, current: torch.Tensor, record: bool = False) -> tuple[torch.Tensor, torch.Tensor | None]:
         """Simulate from v = 0; current [1, B, N] (same every step) or [T, B, N] → spikes [T, B, N], v or None."""
         constant = current.shape[0] == 1
         # v + λ(−v + R·I) = (1 − λ)·v + λR·I: precompute λR·I once for all steps

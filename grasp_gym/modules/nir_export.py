@@ -181,7 +181,7 @@ def export_nir(
 
 
 def export_runner_nir(runner, out_dir: str) -> str:
-    """Exporter for grasp_gym.utils.export (fn(runner, out_dir) -> path): <out_dir>/policy.nir of the actor."""
+    """Exporter for grasp_gym.eval.export (fn(runner, out_dir) -> path): <out_dir>/policy.nir of the actor."""
     path = os.path.join(out_dir, "policy.nir")
     export_nir(runner.alg.get_policy(), path)
     return path

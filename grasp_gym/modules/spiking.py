@@ -9,17 +9,14 @@ models, so "spiking actor-critic" = one SpikingModel for each. See docs/spiking.
 from __future__ import annotations
 
 import copy
-import statistics
-import time
 
 import torch
 import torch.nn as nn
-from tensordict import TensorDict
-
 from rsl_rl.models import MLPModel
 from rsl_rl.modules import EmpiricalNormalization
 from rsl_rl.modules.distribution import Distribution
 from rsl_rl.utils import resolve_class
+from tensordict import TensorDict
 
 from grasp_gym.modules.network import SpikingNetwork
 
@@ -159,44 +156,3 @@ class _OnnxSpikingModel(_JitSpikingModel):
     def output_names(self) -> list[str]:
         """ONNX output names."""
         return ["actions"]
-
-
-def benchmark_forward(
-    model_or_kwargs: nn.Module | dict | None = None,
-    batch: int = 8192,
-    device: str | torch.device = "cuda",
-    repeats: int = 100,
-    warmup: int = 20,
-) -> float:
-    """Median ms per inference forward of the network (normalizer + SNN/MLP), synced, warm-up excluded.
-
-    model_or_kwargs: an MLPModel/SpikingModel, a SpikingNetwork, or a dict of SpikingNetwork kwargs (defaults
-    N0=18, N2=7, N1=256, T=8). Runs under torch.inference_mode like rsl-rl's rollout.
-    """
-    if model_or_kwargs is None or isinstance(model_or_kwargs, dict):
-        kwargs = {"input_dim": 18, "output_dim": 7, "hidden_dim": 256, "timesteps": 8, **(model_or_kwargs or {})}
-        model_or_kwargs = SpikingNetwork(**kwargs)
-    model = model_or_kwargs.to(device)
-    if isinstance(model, MLPModel):
-        input_dim = model.obs_dim
-
-        def fn(x: torch.Tensor) -> torch.Tensor:
-            return model.mlp(model.obs_normalizer(x))
-
-    else:
-        input_dim = model.input_dim
-        fn = model
-    x = torch.randn(batch, input_dim, device=device)
-    is_cuda = torch.device(device).type == "cuda"
-    times = []
-    with torch.inference_mode():
-        for i in range(warmup + repeats):
-            if is_cuda:
-                torch.cuda.synchronize(device)
-            start = time.perf_counter()
-            fn(x)
-            if is_cuda:
-                torch.cuda.synchronize(device)
-            if i >= warmup:
-                times.append((time.perf_counter() - start) * 1e3)
-    return statistics.median(times)

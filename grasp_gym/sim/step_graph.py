@@ -8,7 +8,7 @@ is untouched until the first replay.
 """
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import torch
 

@@ -13,7 +13,6 @@ import warp as wp
 from grasp_gym.sim.contacts import ContactCapacityError, overflow_message
 
 
-
 def set_warp_verbose(verbose: bool) -> None:
     """Show (True) or hide (False, the default) warp's info lines: its banner and one "Module ... load" line per
     compiled or cached kernel module (~40 per run)."""
@@ -124,7 +123,7 @@ class WarpSim:
     def _capture_graphs(self) -> None:
         """Capture the decimated physics step and the kinematics pass as CUDA graphs (fallback: eager)."""
         if not wp.is_mempool_enabled(self.wp_device):
-            warnings.warn("warp memory pool is off on this device: CUDA graphs disabled, running eagerly")
+            warnings.warn("warp memory pool is off on this device: CUDA graphs disabled, running eagerly", stacklevel=2)
             return
         with wp.ScopedDevice(self.wp_device), wp.ScopedStream(self._stream):
             try:  # a capture records the launches without running them: the data stays as it is
@@ -138,7 +137,7 @@ class WarpSim:
                     self._reset()
                 self.reset_graph = cap.graph
             except Exception as err:  # noqa: BLE001 - any capture failure falls back to eager launches
-                warnings.warn(f"CUDA graph capture failed ({err}); running physics eagerly")
+                warnings.warn(f"CUDA graph capture failed ({err}); running physics eagerly", stacklevel=2)
                 self.physics_graph = self.kinematics_graph = self.reset_graph = None
 
     @property

@@ -8,21 +8,23 @@ from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
+from grasp_gym.config.base_config import public_fields
+from grasp_gym.curriculum import Curriculum
 from grasp_gym.envs.base import step_recording
-from grasp_gym.envs.base.base_config import public_fields
 from grasp_gym.envs.base.episode_stats import EpisodeStats
 from grasp_gym.envs.base.observations import ObservationBuilder
+from grasp_gym.envs.base.task_hooks import TaskHooks
 from grasp_gym.sim import WarpSim, load_mj_model
 
 
-class BaseTask(VecEnv):
+class BaseTask(TaskHooks, VecEnv):
     """Buffers, decimated stepping, masked resets, reward discovery by name and observation groups.
 
     step/reset run under torch.inference_mode (as rsl-rl's rollout does), so buffers they create can be
     updated in place by any later call, inside or outside a training loop.
 
-    Subclasses implement the hooks: _pre_physics_step (actions -> sim.ctrl), _compute_derived (geometry
-    shared by rewards and observations), _termination, _sample_reset_state, _observation_terms and
+    Subclasses implement the hooks of TaskHooks: _pre_physics_step (actions -> sim.ctrl), _compute_derived
+    (geometry shared by rewards and observations), _termination, _sample_reset_state, _observation_terms and
     _reward_<name> methods for every non-zero entry of cfg.rewards.scales.
 
     State carried from one step to the next is updated in place (``x.add_()``, ``torch.where(..., out=x)``): on
@@ -41,6 +43,8 @@ class BaseTask(VecEnv):
         self.cfg = cfg
         self.headless = headless
         self.device = torch.device(sim_device)
+        if cfg.env.num_actions is None:
+            raise ValueError(f"{type(self).__name__}'s config sets no env.num_actions")
         self.num_envs = int(cfg.env.num_envs)
         self.num_actions = int(cfg.env.num_actions)
         self.dt = cfg.sim.dt * cfg.sim.decimation  # s per policy decision
@@ -82,7 +86,9 @@ class BaseTask(VecEnv):
         if outcome:
             self.step_extras["final"] = {k: torch.zeros_like(v) for k, v in outcome.items()}
         self._prepare_reward_function()
-        self.curriculum = self._init_curriculum()
+        curriculum = cfg.curriculum
+        self.curriculum = Curriculum(curriculum, list(self.reward_scales), n, dev) \
+            if curriculum.enabled or curriculum.dead_zone.enabled else None
         self.obs_builder = ObservationBuilder(cfg, dev)
         self.episode_stats = EpisodeStats(
             list(self.reward_scales) + self._episode_metric_names(), n, dev, cfg.env.log_interval
@@ -143,7 +149,7 @@ class BaseTask(VecEnv):
         """Python-side counters of a step (before the device part, which reads the curriculum's stage row)."""
         self.common_step_counter += 1
         if self.curriculum is not None:
-            self.curriculum.advance()
+            self.curriculum.advance(self.common_step_counter - 1)  # the index of the step being computed
 
     def _device_step(self) -> None:
         """Everything on the device: clip, control, physics, post-physics; no host sync, no Python state."""
@@ -171,7 +177,7 @@ class BaseTask(VecEnv):
     def _host_post_step(self) -> None:
         """extras (persistent device buffers + the log every log_interval) and the periodic capacity check."""
         self.extras = {"time_outs": self.time_out_buf, **self.step_extras}
-        self.extras["episode"] = self.episode_stats.log_dict(self.common_step_counter, self._step_log)
+        self.extras["episode"] = self.episode_stats.log_dict(self.common_step_counter, self._log_scalars)
         self.extras["log"] = self.extras["episode"]
         if self.common_step_counter % self.cfg.sim.overflow_check_interval == 0:
             self._check_contact_capacity()
@@ -270,60 +276,25 @@ class BaseTask(VecEnv):
 
     # ------------------------------------------------------------------ checkpoint state
     def state_dict(self) -> dict:
-        """Env state that must survive a resume (step counter, curriculum)."""
-        state = {"common_step_counter": self.common_step_counter}
-        if self.curriculum is not None:
-            state["curriculum"] = self.curriculum.state_dict()
-        return state
+        """Env state that must survive a resume: the step counter (the curriculum's clock too)."""
+        return {"common_step_counter": self.common_step_counter}
 
     def load_state_dict(self, state: dict) -> None:
-        """Restore what state_dict saved."""
+        """Restore what state_dict saved; the curriculum continues at that step."""
         self.common_step_counter = int(state.get("common_step_counter", 0))
-        if self.curriculum is not None and "curriculum" in state:
-            self.curriculum.load_state_dict(state["curriculum"])
+        if self.curriculum is not None:
+            self.curriculum.start_at(self.common_step_counter)
 
-    # ------------------------------------------------------------------ hooks for tasks
-    def _init_buffers(self) -> None:
-        """Task buffers (ids, defaults); called before the first reset."""
-
-    def _init_curriculum(self):
-        """Return a curriculum object (weights, step, reset_mask, state_dict) or None."""
-        return None
-
+    # ------------------------------------------------------------------ curriculum
     def _update_curriculum(self) -> None:
-        """Advance the curriculum before the reward is computed."""
+        """The curriculum's device half of the step, fed with the task's dead-zone signals."""
+        if self.curriculum is not None:
+            signals = self._curriculum_signals() if self.curriculum.dz_enabled else (None, None)
+            self.curriculum.update(*signals)
 
-    def _pre_physics_step(self, actions: torch.Tensor) -> None:
-        raise NotImplementedError(f"{type(self).__name__} must write actions into self.sim.ctrl")
-
-    def _compute_derived(self, after_reset: bool = False) -> None:
-        """Derived quantities (poses, distances, contacts) shared by rewards and observations."""
-
-    def _termination(self) -> torch.Tensor:
-        """Task terminations besides time-out (per-env bool)."""
-        return torch.zeros(self.num_envs, dtype=torch.bool, device=self.device)
-
-    def _sample_reset_state(self, mask: torch.Tensor):
-        raise NotImplementedError(f"{type(self).__name__} must sample (qpos, qvel, ctrl) for resets")
-
-    def _on_reset(self, mask: torch.Tensor) -> None:
-        """Clear task buffers of the envs in mask."""
-
-    def _episode_outcome(self) -> dict:
-        """Per-env results of an episode (success flags, times) handed to evaluation in extras["final"]."""
-        return {}
-
-    def _observation_terms(self) -> dict:
-        raise NotImplementedError(f"{type(self).__name__} must return its observation terms")
-
-    def _episode_metric_names(self) -> list:
-        """Names of per-episode metrics besides reward terms (e.g. success flags)."""
-        return []
-
-    def _episode_metrics(self) -> dict:
-        """Per-env values this step for the metrics in _episode_metric_names (max over the episode)."""
-        return {}
-
-    def _step_log(self) -> dict:
-        """Per-step scalars for extras['log'] (curriculum weights, rates)."""
-        return {}
+    def _log_scalars(self) -> dict:
+        """The task's per-step scalars and the curriculum's, for extras['log']."""
+        log = self._step_log()
+        if self.curriculum is not None:
+            log.update(self.curriculum.log())
+        return log

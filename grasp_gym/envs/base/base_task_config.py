@@ -1,5 +1,5 @@
 """BaseTaskCfg and BaseTaskCfgPPO: the sections every task config has, with legged_gym's nesting idiom."""
-from grasp_gym.envs.base.base_config import BaseConfig
+from grasp_gym.config.base_config import BaseConfig
 
 
 class BaseTaskCfg(BaseConfig):
@@ -7,8 +7,8 @@ class BaseTaskCfg(BaseConfig):
 
     class env:
         num_envs = 8192
-        num_observations = 18  # size of the "policy" group; checked against the built observation
-        num_actions = 7
+        num_observations = None  # size of the "policy" group; where set, checked against the built observation
+        num_actions = None  # the task sets it (the Franka tasks: 7 end-effector or 9 joint actions)
         episode_length_s = 10.0  # s; max_episode_length = ceil(episode_length_s / (sim.dt * sim.decimation))
         cpu_num_envs = 64  # num_envs used when no CUDA device is present and --num_envs is not given
         log_interval = 24  # env steps between episode-statistics entries in extras["episode"]
@@ -55,16 +55,15 @@ class BaseTaskCfg(BaseConfig):
         stages = []  # [{"until_step": int | None, "weights": {term: weight}}], in order
         blend_steps = 0  # env steps of linear blending across each stage switch (0 = jump)
 
+        # the dead zone reweights terms while the task's distance signal (_curriculum_signals) drifts away from its
+        # episode minimum; a task that enables it sets the distance thresholds near, rise, margin (m) and the terms
         class dead_zone:
             enabled = False
-            near = 0.05  # m: the episode's minimum d_mid must go below this first
-            rise = 0.03  # m: d_mid rising more than this above the minimum enters the dead zone
-            margin = 0.01  # m: leaving early once d_mid < minimum + margin
             hold_steps = 50  # env steps the dead zone lasts at most
             align_gain = 1.5  # multiplies the alignment groups' weights inside the dead zone
             grasp_gain = 0.5  # multiplies the grasp groups' weights inside the dead zone
-            align_terms = ["prox_align", "grip_geom"]
-            grasp_terms = ["task", "pose"]
+            align_terms = []  # reward terms of the alignment group
+            grasp_terms = []  # reward terms of the grasp group
 
     class observations:
         policy = []  # term names, concatenated in this order into the "policy" group
@@ -95,7 +94,7 @@ class BaseTaskCfgPPO(BaseConfig):
     """Train config: the fields that become rsl-rl-lib 5's OnPolicyRunner dict (see to_rsl_rl_dict)."""
 
     seed = 1
-    runner_class_name = "grasp_gym.utils.runner:GraspGymRunner"
+    runner_class_name = "grasp_gym.rl.runner:GraspGymRunner"
 
     class actor:
         class_name = "MLPModel"
@@ -107,7 +106,7 @@ class BaseTaskCfgPPO(BaseConfig):
             class_name = "GaussianDistribution"
             # tuned: 1.0 (rsl-rl's default) with actions clipped at +-1 is mostly noise for a 5 cm cube; on the H200
             # SNN+CRL grasped 0.1 % with 1.0 and 81.3 % with 0.5 at ~21 M env steps (before the grip_vel fix;
-            # results/h200_2026-12-13_gripvel_bug/)
+            # results/2026-12-13_h200_gripvel_bug/)
             init_std = 0.5
             std_type = "scalar"
 
@@ -125,8 +124,8 @@ class BaseTaskCfgPPO(BaseConfig):
         value_loss_coef = 1.0
         # tuned: rsl-rl's default True clips each value update to +-clip_param (0.2) in absolute units, against
         # values of order 300 here; with it off 9 of 10 seeds over the four configs grasp in >= 90 % of episodes,
-        # against 2 of 12 with it on (H100; results/README.md, and the clipped runs in
-        # results/h100_2026-12-13_value_clip_on/)
+        # against 2 of 12 with it on (H100; results/2026-12-14_h100_2x2/, and the clipped runs in
+        # results/2026-12-13_h100_value_clip_on/)
         use_clipped_value_loss = False
         clip_param = 0.2
         entropy_coef = 0.005

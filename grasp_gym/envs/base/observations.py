@@ -4,7 +4,7 @@ from __future__ import annotations
 import torch
 from tensordict import TensorDict
 
-from grasp_gym.envs.base.base_config import public_fields
+from grasp_gym.config.base_config import public_fields
 
 
 class ObservationBuilder:

@@ -6,7 +6,7 @@ import torch
 
 from grasp_gym.envs.base.base_task import BaseTask
 from grasp_gym.envs.franka.grasp_geometry import GraspGeometry, compute_geometry
-from grasp_gym.utils.math import damped_least_squares, point_jacobian, quat_from_yaw
+from grasp_gym.envs.franka.kinematics import damped_least_squares, point_jacobian, quat_from_yaw
 
 ARM_JOINTS = [f"joint{i}" for i in range(1, 8)]
 FINGER_JOINTS = ["finger_joint1", "finger_joint2"]
@@ -71,16 +71,8 @@ class FrankaGrasp(BaseTask):
         self.grip_vel = torch.zeros(n, 3, device=dev)
         self.geo: GraspGeometry | None = None
 
-    def _init_curriculum(self):
-        if not (self.cfg.curriculum.enabled or self.cfg.curriculum.dead_zone.enabled):
-            return None
-        from grasp_gym.curriculum import Curriculum
-
-        return Curriculum(self.cfg.curriculum, list(self.reward_scales), self.num_envs, self.device)
-
-    def _update_curriculum(self) -> None:
-        if self.curriculum is not None:
-            self.curriculum.update(self.geo.d_mid, self.geo.grasped)
+    def _curriculum_signals(self) -> tuple:
+        return self.geo.d_mid, self.geo.grasped
 
     # ------------------------------------------------------------------ control
     def _pre_physics_step(self, actions: torch.Tensor) -> None:
@@ -181,8 +173,6 @@ class FrankaGrasp(BaseTask):
             "Success/lifted_now": self.geo.lifted.float().mean(),
             "Geometry/d_mid": self.geo.d_mid.mean(),
         }
-        if self.curriculum is not None:
-            log.update(self.curriculum.log())
         return log
 
     # ------------------------------------------------------------------ observations

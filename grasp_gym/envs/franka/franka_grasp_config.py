@@ -104,6 +104,11 @@ class FrankaGraspCfg(BaseTaskCfg):
 
         class dead_zone(BaseTaskCfg.curriculum.dead_zone):
             enabled = True
+            near = 0.05  # m: the episode's minimum d_mid must go below this first
+            rise = 0.03  # m: d_mid rising more than this above the minimum enters the dead zone
+            margin = 0.01  # m: leaving early once d_mid < minimum + margin
+            align_terms = ["prox_align", "grip_geom"]
+            grasp_terms = ["task", "pose"]
 
 
 class FrankaGraspCfgPPO(BaseTaskCfgPPO):
@@ -152,11 +157,15 @@ class FrankaGraspVanillaCfg(FrankaGraspCfg):
 
 
 class FrankaGraspSnnVanillaCfgPPO(FrankaGraspCfgPPO):
+    """The spiking actor-critic on the vanilla task, logged under its own experiment."""
+
     class runner(FrankaGraspCfgPPO.runner):
         experiment_name = "franka_grasp_snn_vanilla"
 
 
 class FrankaGraspAnnVanillaCfgPPO(FrankaGraspAnnCfgPPO):
+    """The ANN on the vanilla task, logged under its own experiment."""
+
     class runner(FrankaGraspAnnCfgPPO.runner):
         experiment_name = "franka_grasp_ann_vanilla"
 
@@ -170,5 +179,7 @@ class FrankaLiftCfg(FrankaGraspCfg):
 
 
 class FrankaLiftCfgPPO(FrankaGraspCfgPPO):
+    """The spiking actor-critic on the lift task, logged under its own experiment."""
+
     class runner(FrankaGraspCfgPPO.runner):
         experiment_name = "franka_lift_snn"

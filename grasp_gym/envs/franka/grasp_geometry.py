@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import torch
 
-from grasp_gym.utils.math import wrap_to_pi, yaw_from_quat
+from grasp_gym.envs.franka.kinematics import wrap_to_pi, yaw_from_quat
 
 
 @dataclass

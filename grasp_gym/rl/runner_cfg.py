@@ -1,0 +1,43 @@
+"""The rsl-rl-lib 5 OnPolicyRunner dict of a train config (the runner section flattened, one sub-dict per model)."""
+from __future__ import annotations
+
+from rsl_rl.utils import resolve_callable
+
+from grasp_gym.algorithms.graphed_ppo import GraphedPPO
+from grasp_gym.config.fields import class_to_dict
+
+# Top-level keys of the rsl-rl-lib 5 OnPolicyRunner dict (the runner section is flattened into these).
+RUNNER_KEYS = (
+    "num_steps_per_env", "save_interval", "obs_groups", "logger", "check_for_nan", "torch_compile_mode",
+    "experiment_name", "run_name", "resume", "load_run", "checkpoint", "max_iterations",
+)
+
+
+def train_cfg_to_runner_dict(train_cfg) -> dict:
+    """The rsl-rl-lib 5 OnPolicyRunner dict: runner fields at top level, seed, and one sub-dict per model section."""
+    cfg = class_to_dict(train_cfg)
+    runner = cfg.pop("runner", {})
+    missing = [k for k in RUNNER_KEYS if k not in runner]
+    if missing:
+        raise ValueError(f"train config runner section lacks {', '.join(missing)}")
+    for section in ("actor", "critic", "algorithm"):
+        if not isinstance(cfg.get(section), dict) or "class_name" not in cfg[section]:
+            raise ValueError(f"train config needs a '{section}' section with a class_name")
+    cfg.pop("runner_class_name", None)  # read by the registry, not by rsl-rl
+    _drop_cuda_graph_unless_graphed(cfg["algorithm"])
+    out = dict(runner)
+    out["seed"] = cfg.pop("seed", None)
+    out.update(cfg)  # actor, critic, algorithm (and any further section, e.g. a student/teacher pair)
+    return out
+
+
+def _drop_cuda_graph_unless_graphed(algorithm: dict) -> None:
+    """`cuda_graph` is a GraphedPPO argument: left out when class_name names another class (e.g. rsl-rl's "PPO")."""
+    if "cuda_graph" not in algorithm:
+        return
+    try:
+        cls = resolve_callable(algorithm["class_name"])
+    except (ImportError, AttributeError, ValueError):
+        return  # the runner reports the unknown class itself
+    if not (isinstance(cls, type) and issubclass(cls, GraphedPPO)):
+        algorithm.pop("cuda_graph")

@@ -1,0 +1,70 @@
+"""Helpers shared by the tests: small CPU envs of the registered tasks, scripted states, script runs."""
+import os
+import subprocess
+import sys
+
+from grasp_gym import GRASP_GYM_ROOT_DIR
+
+
+def make_cpu_env(num_envs=8, task="franka_grasp_snn", **overrides):
+    """Build a registered task on the CPU with num_envs worlds; overrides are 'section.field' -> value."""
+    import grasp_gym.envs  # noqa: F401  (registers the tasks)
+    from grasp_gym.config import apply_overrides
+    from grasp_gym.registry import task_registry
+
+    env_cfg, _ = task_registry.get_cfgs(task)
+    env_cfg.env.num_envs = num_envs
+    apply_overrides(env_cfg, None, [f"{k}={v!r}" for k, v in overrides.items()])
+    return task_registry.make_env(task, env_cfg, "cpu")
+
+
+def knock_cube_off(env, world: int) -> None:
+    """Put world's cube beyond the table's far edge and below its top: the next step ends its episode (a fall)."""
+    import torch
+
+    c = env.cube_qadr
+    qpos = env.sim.qpos.clone()
+    qpos[world, c : c + 3] = torch.tensor([1.2, 0.0, -0.3], device=qpos.device)
+    env.sim.set_state(qpos)
+
+
+def run_script(script, *args, log_dir, timeout=300, device="cpu"):
+    """Run scripts/<script> in a subprocess with GRASP_GYM_LOG_DIR=log_dir (train.py and play.py on device);
+    returns the CompletedProcess."""
+    env = dict(os.environ, GRASP_GYM_LOG_DIR=str(log_dir), PYTHONUNBUFFERED="1")
+    cmd = [sys.executable, os.path.join(GRASP_GYM_ROOT_DIR, "scripts", script)]
+    if script in ("train.py", "play.py"):
+        cmd += ["--sim_device", device]
+    return subprocess.run(cmd + list(args), env=env, cwd=GRASP_GYM_ROOT_DIR, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def snapshot(root):
+    """path -> (size, mtime_ns) of every file under root."""
+    out = {}
+    for folder, _, files in os.walk(root):
+        for name in files:
+            st = os.stat(os.path.join(folder, name))
+            out[os.path.join(folder, name)] = (st.st_size, st.st_mtime_ns)
+    return out
+
+
+# ------------------------------------------------------------------------------ the short runs the e2e tests share
+TASK = "franka_grasp_snn"  # the spiking actor-critic trains (checked in test_train_writes_checkpoint_and_configs)
+EXPERIMENT = "franka_grasp_snn"
+NUM_ENVS = 16
+SHORT = "env.episode_length_s=0.5"  # 25 decisions per episode keeps every run short
+STEPS_PER_ITERATION = 24  # runner.num_steps_per_env
+
+
+def run_dirs(log_dir):
+    """Run folders of the experiment, oldest first."""
+    root = os.path.join(log_dir, EXPERIMENT)
+    return [os.path.join(root, d) for d in sorted(os.listdir(root))]
+
+
+def load_ckpt(path):
+    """A checkpoint dict as rsl-rl saved it (tensors and plain containers only)."""
+    import torch
+
+    return torch.load(path, weights_only=True, map_location="cpu")

@@ -1,0 +1,125 @@
+"""GraphedPPO's sync-free update against rsl-rl's own PPO.update on the same rollout (CPU: the eager path).
+
+Both algorithms get deep copies of one spiking actor/critic and the same stored rollout, then update under the same
+RNG seed: rsl-rl's mini-batch permutation is the first draw of both, so the parameters, losses and learning rate
+must agree to float rounding.
+"""
+import copy
+
+import pytest
+import torch
+from rsl_rl.algorithms import PPO
+from rsl_rl.models import MLPModel
+from rsl_rl.storage import RolloutStorage
+from tensordict import TensorDict
+
+from grasp_gym.algorithms.graphed_ppo import GraphedPPO
+from grasp_gym.modules.spiking import SpikingModel
+
+NUM_ENVS, STEPS, NUM_ACTIONS = 32, 6, 7
+
+
+def _obs(gen: torch.Generator) -> TensorDict:
+    return TensorDict({"policy": torch.randn(NUM_ENVS, 18, generator=gen),
+                       "critic": torch.randn(NUM_ENVS, 30, generator=gen)}, batch_size=[NUM_ENVS])
+
+
+def _pair(model: str = "snn", **alg_cfg):
+    """(rsl-rl PPO, GraphedPPO) with identical models (spiking or rsl-rl's MLP) and identical stored rollouts."""
+    torch.manual_seed(0)
+    gen = torch.Generator().manual_seed(1)
+    obs = _obs(gen)
+    groups = {"actor": ["policy"], "critic": ["critic"]}
+    cls, kwargs = (SpikingModel, {}) if model == "snn" else (MLPModel, {"hidden_dims": [32], "activation": "elu"})
+    actor = cls(obs, groups, "actor", NUM_ACTIONS, obs_normalization=True,
+                distribution_cfg={"class_name": "GaussianDistribution", "init_std": 0.5}, **kwargs)
+    critic = cls(obs, groups, "critic", 1, obs_normalization=True, **kwargs)
+    algs = []
+    for cls in (PPO, GraphedPPO):
+        storage = RolloutStorage("rl", NUM_ENVS, STEPS, obs, [NUM_ACTIONS], "cpu")
+        algs.append(cls(copy.deepcopy(actor), copy.deepcopy(critic), storage, device="cpu", **alg_cfg))
+    reference, graphed = algs
+    for _ in range(STEPS):  # the rollout: the reference acts, both store the same transition
+        step_obs = _obs(gen)
+        reference.act(step_obs)
+        graphed.transition = copy.copy(reference.transition)
+        rewards, dones = torch.randn(NUM_ENVS, generator=gen), torch.rand(NUM_ENVS, generator=gen) < 0.1
+        for alg in algs:
+            alg.process_env_step(step_obs, rewards, dones, {"time_outs": torch.zeros(NUM_ENVS)})
+            alg.transition = RolloutStorage.Transition()
+    last = _obs(gen)
+    for alg in algs:
+        alg.compute_returns(last)
+    return reference, graphed
+
+
+def _update_both(reference, graphed):
+    torch.manual_seed(7)
+    ref_losses = reference.update()
+    torch.manual_seed(7)
+    losses = graphed.update()
+    return ref_losses, losses
+
+
+@pytest.mark.parametrize("model,desired_kl", [("snn", 0.01), ("snn", 1e-7), ("ann", 0.01)])
+def test_update_matches_rsl_rl(model, desired_kl):
+    reference, graphed = _pair(model, num_learning_epochs=2, num_mini_batches=2, desired_kl=desired_kl)
+    ref_losses, losses = _update_both(reference, graphed)
+    assert losses.keys() == ref_losses.keys() == {"value", "surrogate", "entropy"}
+    for key in losses:
+        assert losses[key] == pytest.approx(ref_losses[key], rel=1e-4, abs=1e-6)
+    assert graphed.learning_rate == pytest.approx(reference.learning_rate, rel=1e-6)
+    if desired_kl == 1e-7:
+        # mini-batch 1 sees the rollout's own parameters (KL exactly 0: lr kept); the other three have KL > 2e-7,
+        # so lr is divided by 1.5 three times: 1e-3 / 3.375
+        assert graphed.learning_rate == pytest.approx(1e-3 / 1.5**3, rel=1e-6)
+    ref_state, state = reference.save(), graphed.save()
+    for name in ("actor_state_dict", "critic_state_dict"):
+        for key, value in ref_state[name].items():
+            torch.testing.assert_close(state[name][key], value, rtol=1e-4, atol=1e-6)
+    changed = any(not torch.equal(a, b) for a, b in
+                  zip(ref_state["actor_state_dict"].values(), _pair(model)[0].save()["actor_state_dict"].values()))
+    assert changed  # the update moved the parameters (the comparison above is not between untouched copies)
+    assert graphed.storage.step == 0  # storage cleared, as rsl-rl does
+
+
+def test_value_clip_flag_matches_rsl_rl_both_ways():
+    # the task default is use_clipped_value_loss=False, rsl-rl's is True: both branches must match rsl-rl. A large
+    # fixed step moves the values by more than the 0.2 clip within the update, so the branches really differ there
+    value_losses = {}
+    for clipped in (True, False):
+        reference, graphed = _pair(num_learning_epochs=3, num_mini_batches=2, learning_rate=0.05, schedule="fixed",
+                                   use_clipped_value_loss=clipped)
+        ref_losses, losses = _update_both(reference, graphed)
+        assert losses == pytest.approx(ref_losses, rel=1e-5)
+        value_losses[clipped] = losses["value"]
+    # the clipped loss takes the larger of the clipped and plain errors per sample (measured 2.61 against 1.88)
+    assert value_losses[True] > 1.2 * value_losses[False]
+
+
+def test_features_outside_the_step_run_rsl_rl_update():
+    # per-mini-batch advantage normalization is not in the graphed step: rsl-rl's own update runs, same result
+    reference, graphed = _pair(num_learning_epochs=2, num_mini_batches=2, normalize_advantage_per_mini_batch=True)
+    ref_losses, losses = _update_both(reference, graphed)
+    assert losses == pytest.approx(ref_losses, rel=1e-5)
+    assert graphed.learning_rate == pytest.approx(reference.learning_rate, rel=1e-6)
+    assert graphed.optimizer.param_groups[0]["lr"] is graphed.lr_tensor  # back to the device lr afterwards
+    assert float(graphed.lr_tensor) == pytest.approx(reference.learning_rate, rel=1e-6)
+
+
+def test_checkpoint_round_trip_with_plain_ppo():
+    reference, graphed = _pair(num_learning_epochs=1, num_mini_batches=2)
+    _update_both(reference, graphed)
+    saved = graphed.save()
+    assert all(isinstance(g["lr"], float) for g in saved["optimizer_state_dict"]["param_groups"])
+    plain, fresh = _pair(num_learning_epochs=1, num_mini_batches=2)
+    plain.load(copy.deepcopy(saved), None, strict=True)  # rsl-rl's PPO reads a GraphedPPO checkpoint
+    assert plain.learning_rate == pytest.approx(graphed.learning_rate)
+    fresh.load(reference.save(), None, strict=True)  # and GraphedPPO a plain one: its lr stays a tensor
+    assert fresh.learning_rate == pytest.approx(reference.learning_rate)
+    assert fresh.optimizer.param_groups[0]["lr"] is fresh.lr_tensor
+
+
+def test_other_optimizers_are_refused():
+    with pytest.raises(ValueError, match="optimizer must be 'adam'"):
+        _pair(optimizer="sgd")

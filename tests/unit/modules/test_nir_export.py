@@ -1,0 +1,186 @@
+"""NIR export: round trip through nir.write/nir.read and an independent NIR interpreter, refusals, missing nir."""
+
+import sys
+import types
+
+import numpy as np
+import pytest
+import torch
+from rsl_rl.models import MLPModel
+from tensordict import TensorDict
+
+from grasp_gym.modules.nir_export import NIRExportError, export_nir, export_runner_nir
+from grasp_gym.modules.spiking import SpikingModel
+
+nir = pytest.importorskip("nir")
+
+N0, N1, A, B = 7, 48, 3, 256
+
+
+def _model(dist: str | None = "GaussianDistribution", **kwargs) -> tuple[SpikingModel, TensorDict]:
+    """A SpikingModel with random weights and a normalizer updated on shifted, scaled data."""
+    torch.manual_seed(0)
+    obs = TensorDict({"policy": 3.0 + torch.randn(B, N0) * torch.linspace(0.5, 4.0, N0)}, batch_size=[B])
+    dist_cfg = {"class_name": dist} if dist else None
+    model = SpikingModel(obs, {"actor": ["policy"]}, "actor", A, hidden_dims=[N1], obs_normalization=True,
+                         distribution_cfg=dist_cfg, **kwargs)
+    with torch.no_grad():
+        model.mlp.fc_in.bias.normal_(0.0, 0.5)  # non-zero b_in, so the bias path is exercised
+        model.mlp.fc_out.bias.normal_(0.0, 0.5)
+    model.update_normalization(obs)
+    assert model.obs_normalizer.count == B  # non-trivial mean/std
+    model.eval()
+    return model, obs
+
+
+def _chain(graph) -> list[str]:
+    """Node names from 'input' along the edges (nir.read returns nodes sorted by name)."""
+    succ = dict(graph.edges)
+    names = ["input"]
+    while names[-1] in succ:
+        names.append(succ[names[-1]])
+    return names
+
+
+def simulate_nir(graph, x: np.ndarray, steps: int, dt: float) -> dict[str, np.ndarray]:
+    """Independent interpreter from NIR's published equations, forward Euler at dt; returns per-node traces [T, B, n].
+
+    LIF/LI: tau dv/dt = (v_leak − v) + r I  →  v += dt/tau (v_leak − v + r I); LIF spikes z = (v > v_threshold),
+    then v = v_reset where z. I: dv/dt = r I → v += dt r I. Affine: W x + b. Nodes run in edge order each step
+    (a chain, no delays); all states start at 0. Also records the LIF pre-reset membrane as '<name>.v'.
+    """
+    chain = _chain(graph)
+    state = {n: 0.0 for n in chain}
+    trace = {n: [] for n in chain}
+    pre = {}
+    for _ in range(steps):
+        y = None
+        for name in chain:
+            node = graph.nodes[name]
+            if isinstance(node, nir.Input):
+                y = x
+            elif isinstance(node, nir.Affine):
+                y = y @ node.weight.astype(np.float64).T + node.bias
+            elif isinstance(node, (nir.LIF, nir.LI)):
+                v = state[name] + dt / node.tau * (node.v_leak - state[name] + node.r * y)
+                if isinstance(node, nir.LIF):
+                    pre.setdefault(name + ".v", []).append(v)
+                    z = (v > node.v_threshold).astype(np.float64)
+                    v = np.where(z > 0, node.v_reset, v)
+                    y = z
+                else:
+                    y = v
+                state[name] = v
+            elif isinstance(node, nir.I):
+                state[name] = state[name] + dt * node.r * y
+                y = state[name]
+            elif isinstance(node, nir.Output):
+                pass
+            else:
+                raise AssertionError(f"unexpected node {type(node).__name__}")
+            trace[name].append(y)
+    out = {n: np.stack(v) for n, v in trace.items()}
+    out.update({n: np.stack(v) for n, v in pre.items()})
+    return out
+
+
+def _nir_actions(graph, obs: torch.Tensor) -> tuple[np.ndarray, dict]:
+    """Run the graph for T_snn steps and apply the readout rule from its metadata."""
+    meta = graph.metadata
+    traces = simulate_nir(graph, obs.double().numpy(), int(meta["T_snn"]), float(meta["dt"]))
+    out = traces["output"]
+    actions = out.mean(0) if meta["readout"] == "mean" and not meta["readout_in_graph"] else out[-1]
+    return actions, traces
+
+
+@pytest.mark.parametrize(
+    "readout,integrator,dist",
+    [("mean", False, "GaussianDistribution"), ("mean", True, "GaussianDistribution"),
+     ("last", False, "HeteroscedasticGaussianDistribution"), ("mean", False, None)],
+)
+def test_round_trip_matches_spikes_and_actions(tmp_path, readout, integrator, dist):
+    model, obs = _model(dist, readout=readout, lam=0.3, resistance=1.5, v_threshold=0.8, snn_timesteps=6)
+    path = tmp_path / "exported" / "policy.nir"
+    export_nir(model, path, dt=1e-3, mean_as_integrator=integrator, verbose=False)
+    graph = nir.read(path)
+    actions, traces = _nir_actions(graph, obs["policy"])
+    with torch.no_grad():
+        spikes = model.mlp.hidden_spikes(model.obs_normalizer(obs["policy"])).numpy()
+        expected = model(obs).numpy()
+    assert 0.02 < spikes.mean() < 0.9  # the spike match below is not trivial
+    assert np.array_equal(traces["lif"], spikes)
+    # Spike agreement is robust, not lucky: no membrane lies within float rounding of the threshold
+    assert np.abs(traces["lif.v"] - 0.8).min() > 1e-6
+    assert actions.shape == expected.shape == (B, A)
+    np.testing.assert_allclose(actions, expected, atol=1e-5, rtol=0)
+
+
+def test_file_node_types_parameters_and_metadata(tmp_path, capsys):
+    model, _ = _model(lam=0.25, resistance=2.0, v_threshold=1.5, snn_timesteps=5)
+    path = tmp_path / "policy.nir"
+    export_nir(model, path, dt=2e-3)
+    assert path.exists()
+    assert "readout: action = the mean over the T_snn steps" in capsys.readouterr().out  # one-line report
+    graph = nir.read(path)
+    types_ = [type(graph.nodes[n]).__name__ for n in _chain(graph)]
+    assert types_ == ["Input", "Affine", "Affine", "LIF", "Affine", "LI", "Output"]
+    lif, li, norm = graph.nodes["lif"], graph.nodes["li"], graph.nodes["obs_norm"]
+    np.testing.assert_allclose(lif.tau, 2e-3 / 0.25)  # tau = dt/λ
+    np.testing.assert_allclose(li.tau, 2e-3 / 0.25)
+    assert np.all(lif.r == 2.0) and np.all(li.r == 2.0) and np.all(lif.v_threshold == 1.5)
+    assert np.all(lif.v_leak == 0) and np.all(lif.v_reset == 0) and np.all(li.v_leak == 0)
+    std, mean, eps = model.obs_normalizer.std.double(), model.obs_normalizer.mean.double(), model.obs_normalizer.eps
+    np.testing.assert_allclose(np.diag(norm.weight), (1 / (std + eps)).numpy(), rtol=1e-6)
+    np.testing.assert_allclose(norm.bias, (-mean / (std + eps)).numpy(), rtol=1e-6)
+    assert np.count_nonzero(norm.weight - np.diag(np.diag(norm.weight))) == 0
+    meta = graph.metadata
+    assert meta["T_snn"] == 5 and meta["dt"] == 2e-3 and meta["readout"] == "mean" and not meta["readout_in_graph"]
+    assert "v >= v_threshold" in meta["spike_condition"]
+
+
+def test_integrator_readout_node(tmp_path):
+    model, _ = _model(snn_timesteps=4)
+    graph = nir.read(export_runner_nir(types.SimpleNamespace(alg=types.SimpleNamespace(get_policy=lambda: model)),
+                                       str(tmp_path)))
+    assert _chain(graph)[-2:] == ["li", "output"]  # default: no integrator node
+    export_nir(model, tmp_path / "m.nir", dt=1e-3, mean_as_integrator=True, verbose=False)
+    graph = nir.read(tmp_path / "m.nir")
+    assert [type(graph.nodes[n]).__name__ for n in _chain(graph)][-3:] == ["LI", "I", "Output"]
+    np.testing.assert_allclose(graph.nodes["mean"].r, 1.0 / (4 * 1e-3), rtol=1e-6)
+    assert graph.metadata["readout_in_graph"]
+
+
+@pytest.mark.parametrize(
+    "kwargs,match",
+    [({"encoder": "lcc"}, "latency-encoder"), ({"reset": "subtract"}, "subtract"),
+     ({"dist": "BetaDistribution"}, "BetaDistribution")],
+)
+def test_refuses_what_nir_cannot_express(tmp_path, kwargs, match):
+    dist = kwargs.pop("dist", "GaussianDistribution")
+    model, _ = _model(dist, **kwargs)
+    path = tmp_path / "policy.nir"
+    with pytest.raises(NIRExportError, match=match):
+        export_nir(model, path, verbose=False)
+    assert not path.exists()
+
+
+def test_refuses_non_spiking_model(tmp_path):
+    obs = TensorDict({"policy": torch.randn(4, N0)}, batch_size=[4])
+    mlp = MLPModel(obs, {"actor": ["policy"]}, "actor", A, hidden_dims=[8])
+    with pytest.raises(TypeError, match="SpikingModel"):
+        export_nir(mlp, tmp_path / "p.nir")
+
+
+def test_missing_nir_gives_install_hint(tmp_path, monkeypatch):
+    model, _ = _model()
+    monkeypatch.setitem(sys.modules, "nir", None)  # makes `import nir` raise ImportError
+    with pytest.raises(ImportError, match=r"pip install -e \.\[nir\]"):
+        export_nir(model, tmp_path / "p.nir")
+
+
+def test_play_export_formats_include_nir(tmp_path):
+    """--export nir goes through the same exporter table as jit/onnx."""
+    from grasp_gym.eval.export import EXPORTERS, parse_formats
+
+    assert parse_formats("jit,nir") == ["jit", "nir"]
+    assert EXPORTERS["nir"].__name__ == "_export_nir"

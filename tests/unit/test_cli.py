@@ -1,0 +1,82 @@
+"""The scripts' command line: flags, the configs it changes (once, in order), devices, the checkpoint it names."""
+import os
+
+import pytest
+import torch
+from fakes import ChildCfg, SmallPPO
+
+from grasp_gym.cli import apply_args, checkpoint_to_load, parse_args, parse_device
+
+
+def cpu_args(*argv):
+    """Parsed command line on the CPU device."""
+    return parse_args(argv=["--sim_device", "cpu", *argv])
+
+
+def test_flags_and_extra_flags(capsys):
+    args = parse_args([{"name": "--video", "action": "store_true", "help": "record"}],
+                      argv=["--sim_device", "cpu", "--num_envs", "32", "--set", "sim.dt=0.01", "--set", "train.seed=3",
+                            "--video", "--resume", "--load_run", "-1", "--checkpoint", "50"])
+    assert args.task == "franka_grasp_snn" and args.num_envs == 32 and args.video and args.resume
+    assert args.overrides == ["sim.dt=0.01", "train.seed=3"] and args.rl_device == "cpu"
+    for bad in (["--num_envs", "0"], ["--sim_device", "tpu"], ["--set", "nonsense"]):
+        with pytest.raises(SystemExit) as exc:
+            parse_args(argv=bad)
+        assert exc.value.code == 2
+    assert "--sim_device" in capsys.readouterr().err  # argparse-style one-line error names the flag
+
+
+def test_apply_args_sets_every_field_once():
+    env_cfg, train_cfg = ChildCfg(), SmallPPO()
+    args = cpu_args("--num_envs", "5", "--seed", "11", "--max_iterations", "3", "--experiment_name", "x",
+                    "--run_name", "r", "--resume", "--load_run", "run_a", "--checkpoint", "20",
+                    "--set", "rewards.scales.task=4.0", "--set", "env.num_envs=6")
+    apply_args(args, env_cfg, train_cfg)
+    assert env_cfg.env.num_envs == 6  # --set comes after the flags
+    assert env_cfg.rewards.scales.task == 4.0
+    r = train_cfg.runner
+    assert (train_cfg.seed, r.max_iterations, r.experiment_name, r.run_name) == (11, 3, "x", "r")
+    assert (r.resume, r.load_run, r.checkpoint) == (True, "run_a", 20)
+    train_cfg.runner.resume = True
+    apply_args(cpu_args("--load_run", "-1"), ChildCfg(), train_cfg)
+    assert train_cfg.runner.load_run == -1 and train_cfg.runner.resume is True  # no --resume keeps the cfg's
+
+
+def test_cpu_sizes_unless_a_flag_names_them(capsys):
+    env_cfg, train_cfg = ChildCfg(), SmallPPO()
+    apply_args(cpu_args(), env_cfg, train_cfg)
+    assert env_cfg.env.num_envs == ChildCfg().env.cpu_num_envs == 64
+    assert train_cfg.runner.max_iterations == SmallPPO().runner.cpu_max_iterations == 30
+    assert "64 envs (--num_envs to change) and 30 iterations (--max_iterations to change)" in capsys.readouterr().out
+    env_cfg, train_cfg = ChildCfg(), SmallPPO()
+    apply_args(cpu_args("--num_envs", "100", "--max_iterations", "40"), env_cfg, train_cfg)
+    assert env_cfg.env.num_envs == 100 and train_cfg.runner.max_iterations == 40
+
+
+def test_bad_numbers_fail_when_applied():
+    with pytest.raises(ValueError, match=r"rewards\.scales\.task = nan: config numbers must be finite"):
+        apply_args(cpu_args("--set", "rewards.scales.task=nan"), ChildCfg(), SmallPPO())
+
+
+def test_parse_device():
+    assert parse_device("cpu") == "cpu" and parse_device(" CPU ") == "cpu"
+    for bad in ("gpu", "cuda:x", "cuda:-1", ""):
+        with pytest.raises(ValueError, match="invalid device"):
+            parse_device(bad)
+    if not torch.cuda.is_available():
+        with pytest.raises(ValueError, match="CUDA is not available"):
+            parse_device("cuda:0")
+
+
+def test_the_checkpoint_to_load(tmp_path, monkeypatch):
+    monkeypatch.setenv("GRASP_GYM_LOG_DIR", str(tmp_path))
+    run = tmp_path / "unit" / "2024-01-01_00-00-00"
+    run.mkdir(parents=True)
+    for it in (0, 5):
+        (run / f"model_{it}.pt").write_bytes(b"")
+    train_cfg = SmallPPO()
+    assert checkpoint_to_load(cpu_args(), train_cfg) == str(run / "model_5.pt")
+    train_cfg.runner.checkpoint = 0
+    assert checkpoint_to_load(cpu_args(), train_cfg) == str(run / "model_0.pt")
+    elsewhere = os.path.join("some", "where", "policy.pt")  # any name and place, made absolute
+    assert checkpoint_to_load(cpu_args("--checkpoint_path", elsewhere), train_cfg) == os.path.abspath(elsewhere)

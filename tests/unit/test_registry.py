@@ -1,0 +1,101 @@
+"""The task registry: names, fresh configs per call, the env and the runner built from finished configs."""
+import json
+import os
+
+import pytest
+import yaml
+from fakes import ChildCfg, FakeEnv, SmallPPO, small_env
+
+from grasp_gym.envs.base.base_task_config import BaseTaskCfg
+from grasp_gym.registry import TaskRegistry
+from grasp_gym.rl.checkpoints import CheckpointError
+from grasp_gym.rl.run_folder import new_run_dir
+from grasp_gym.rl.runner import GraspGymRunner
+
+
+def test_register_and_fresh_cfgs():
+    reg = TaskRegistry()
+    reg.register("child", FakeEnv, ChildCfg, SmallPPO)
+    reg.register("inst", FakeEnv, ChildCfg(), SmallPPO())
+    assert reg.task_names == ["child", "inst"] and reg.get_task_class("child") is FakeEnv
+    for name in reg.task_names:
+        env_cfg, train_cfg = reg.get_cfgs(name)
+        env_cfg.rewards.scales.task = 99.0
+        env_cfg.curriculum.stages.append({"until_step": 1})  # class-level list: must not leak
+        env_cfg.sim.gravity[2] = 0.0
+        train_cfg.runner.obs_groups["actor"].append("x")
+        env2, train2 = reg.get_cfgs(name)
+        assert env2.rewards.scales.task == 1.5 and env2.curriculum.stages == []
+        assert env2.sim.gravity == [0.0, 0.0, -9.81] and train2.runner.obs_groups["actor"] == ["policy"]
+    assert BaseTaskCfg.curriculum.stages == []
+
+
+def test_unknown_task_lists_names():
+    reg = TaskRegistry()
+    reg.register("b_task", FakeEnv, ChildCfg, SmallPPO)
+    reg.register("a_task", FakeEnv, ChildCfg, SmallPPO)
+    with pytest.raises(ValueError, match="unknown task 'nope'; registered tasks: a_task, b_task"):
+        reg.get_cfgs("nope")
+    with pytest.raises(ValueError, match="registered tasks: a_task, b_task"):
+        reg.make_env("nope", ChildCfg())
+    with pytest.raises(ValueError, match="already registered"):
+        reg.register("a_task", FakeEnv, BaseTaskCfg, SmallPPO)
+
+
+def test_make_env_and_runner_write_the_run_folder(tmp_path, capsys):
+    reg = TaskRegistry()
+    reg.register("fake", FakeEnv, ChildCfg, SmallPPO)
+    env_cfg, train_cfg = reg.get_cfgs("fake")
+    env_cfg.env.num_envs, env_cfg.sim.dt, train_cfg.runner.run_name = 4, 0.002, "try"
+    env = reg.make_env("fake", env_cfg, "cpu")
+    assert env.num_envs == 4 and env.cfg is env_cfg
+    log_dir = new_run_dir(str(tmp_path), "try")
+    runner = reg.make_runner(env, train_cfg, log_dir, "cpu")
+    assert isinstance(runner, GraspGymRunner) and log_dir.endswith("_try")
+    with open(os.path.join(log_dir, "env_cfg.yaml")) as f:
+        assert yaml.safe_load(f)["sim"]["dt"] == 0.002
+    with open(os.path.join(log_dir, "train_cfg.json")) as f:
+        assert json.load(f)["runner"]["run_name"] == "try"
+    runner.current_learning_iteration = 3
+    runner.save(os.path.join(log_dir, "model_3.pt"))
+    # resume: a new folder that records its parent checkpoint
+    _, resume_cfg = reg.get_cfgs("fake")
+    resume_cfg.runner.resume, resume_cfg.runner.resume_path = True, os.path.join(log_dir, "model_3.pt")
+    again = new_run_dir(str(tmp_path), "again")
+    runner2 = reg.make_runner(env, resume_cfg, again, "cpu")
+    assert runner2.current_learning_iteration == 3
+    with open(os.path.join(again, "resumed_from.txt")) as f:
+        assert f.read().strip() == os.path.join(log_dir, "model_3.pt")
+    assert "Loading model from:" in capsys.readouterr().out
+    runner3 = reg.make_runner(env, reg.get_cfgs("fake")[1], None, "cpu")
+    assert runner3.logger.log_dir is None and len(os.listdir(tmp_path)) == 2
+
+
+def test_a_failed_resume_or_an_unwritable_folder_leaves_nothing(tmp_path):
+    reg = TaskRegistry()
+    reg.register("fake", FakeEnv, ChildCfg, SmallPPO)
+    env = small_env()
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    with pytest.raises(OSError, match=f"cannot create log directory {blocker}"):
+        reg.make_runner(env, SmallPPO(), str(blocker / "logs" / "run"), "cpu")
+    train_cfg = SmallPPO()
+    train_cfg.runner.resume, train_cfg.runner.resume_path = True, str(tmp_path / "missing.pt")
+    with pytest.raises(CheckpointError, match="no checkpoint file"):
+        reg.make_runner(env, train_cfg, str(tmp_path / "run"), "cpu")
+    assert os.listdir(tmp_path) == ["file"]
+    train_cfg.runner.resume_path = None
+    with pytest.raises(ValueError, match="no checkpoint"):
+        reg.make_runner(env, train_cfg, None, "cpu")
+
+
+def test_the_registry_imports_first_in_a_fresh_interpreter():
+    import subprocess
+    import sys
+
+    code = ("from grasp_gym.registry import task_registry\n"
+            "import grasp_gym.envs\n"
+            "print(task_registry.get_cfgs('franka_grasp_snn')[0].env.num_envs)")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert p.stdout.split() == ["8192"]  # FrankaGraspCfg.env.num_envs
