@@ -1,4 +1,5 @@
 """grasp_gym: Franka grasping with a fully spiking actor-critic, MuJoCo Warp physics and rsl-rl PPO."""
+
 import os
 
 GRASP_GYM_ROOT_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

@@ -5,6 +5,7 @@
 
 Library code never builds a command line: it takes configs (grasp_gym/registry.py).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -46,8 +47,9 @@ def parse_device(device: str) -> str:
     if match is None:
         raise ValueError(f"invalid device {device!r}: expected 'cpu', 'cuda' or 'cuda:N'")
     if not torch.cuda.is_available():
-        raise ValueError(f"device {device!r} requested but CUDA is not available (torch.cuda.is_available() is "
-                         "False); use 'cpu'")
+        raise ValueError(
+            f"device {device!r} requested but CUDA is not available (torch.cuda.is_available() is False); use 'cpu'"
+        )
     index = int(match.group(1) or 0)
     if index >= torch.cuda.device_count():
         raise ValueError(f"device {device!r} requested but only {torch.cuda.device_count()} CUDA device(s) exist")
@@ -78,8 +80,11 @@ def _override_arg(text: str) -> str:
 
 def parse_args(extra: list[dict] | None = None, argv: list[str] | None = None) -> argparse.Namespace:
     """Parse the common flags plus extra ones ({"name": "--flag", **add_argument kwargs}); argv None = sys.argv."""
-    parser = OneLineParser(description="grasp_gym", epilog="Runs live in $GRASP_GYM_LOG_DIR/<experiment_name>/"
-                           "<date>_<run_name>/ (GRASP_GYM_LOG_DIR defaults to the repo's logs/).")
+    parser = OneLineParser(
+        description="grasp_gym",
+        epilog="Runs live in $GRASP_GYM_LOG_DIR/<experiment_name>/"
+        "<date>_<run_name>/ (GRASP_GYM_LOG_DIR defaults to the repo's logs/).",
+    )
     parser.add_argument("--task", type=str, default="franka_grasp_snn", help="registered task name")
     parser.add_argument("--num_envs", type=positive_int, default=None, help="number of parallel envs")
     parser.add_argument("--seed", type=int, default=None, help="random seed (-1 = random)")
@@ -92,13 +97,25 @@ def parse_args(extra: list[dict] | None = None, argv: list[str] | None = None) -
     parser.add_argument("--resume", action="store_true", default=False, help="resume from a checkpoint")
     parser.add_argument("--load_run", type=str, default=None, help="run folder to load (-1 = latest)")
     parser.add_argument("--checkpoint", type=int, default=None, help="checkpoint iteration (-1 = latest)")
-    parser.add_argument("--checkpoint_path", type=str, default=None, metavar="FILE",
-                        help="a checkpoint file of any name and place (in place of --load_run/--checkpoint); "
-                             "train.py resumes from it")
-    parser.add_argument("--verbose", action="store_true", default=False,
-                        help="also print warp's per-module compile/load lines")
-    parser.add_argument("--set", dest="overrides", action="append", type=_override_arg, default=[],
-                        metavar="SECTION.FIELD=VALUE", help="override a config field (train.* for the train cfg)")
+    parser.add_argument(
+        "--checkpoint_path",
+        type=str,
+        default=None,
+        metavar="FILE",
+        help="a checkpoint file of any name and place (in place of --load_run/--checkpoint); train.py resumes from it",
+    )
+    parser.add_argument(
+        "--verbose", action="store_true", default=False, help="also print warp's per-module compile/load lines"
+    )
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        type=_override_arg,
+        default=[],
+        metavar="SECTION.FIELD=VALUE",
+        help="override a config field (train.* for the train cfg)",
+    )
     for param in extra or []:
         kwargs = {k: v for k, v in param.items() if k != "name"}
         parser.add_argument(param["name"], **kwargs)
@@ -111,8 +128,9 @@ def parse_args(extra: list[dict] | None = None, argv: list[str] | None = None) -
 def apply_args(args: argparse.Namespace, env_cfg, train_cfg) -> None:
     """Apply the command line to the configs, in this order: the CPU sizes (where no size flag is given), the
     flags, the --set overrides, then the number checks (ValueError naming the field)."""
-    capped = fit_to_device(None if args.num_envs else env_cfg, None if args.max_iterations else train_cfg,
-                           args.sim_device)
+    capped = fit_to_device(
+        None if args.num_envs else env_cfg, None if args.max_iterations else train_cfg, args.sim_device
+    )
     if capped:
         why = "sim_device is cpu" if torch.cuda.is_available() else "No CUDA device"
         print(f"{why}: running on the CPU with {' and '.join(capped)}")

@@ -1,4 +1,5 @@
 """Curriculum: the paper's two-stage reward-weight schedule plus the per-env dead-zone reweighting (pure torch)."""
+
 from __future__ import annotations
 
 import math
@@ -59,8 +60,10 @@ class Curriculum:
         if self.dz_enabled:
             missing = [k for k in ("near", "rise", "margin") if getattr(dz, k, None) is None]
             if missing:
-                raise ValueError(f"curriculum.dead_zone is enabled but the task sets no {', '.join(missing)} "
-                                 "(distance thresholds of its dead-zone signal, m)")
+                raise ValueError(
+                    f"curriculum.dead_zone is enabled but the task sets no {', '.join(missing)} "
+                    "(distance thresholds of its dead-zone signal, m)"
+                )
         self.dz_near = float(getattr(dz, "near", None) or 0.0)
         self.dz_rise = float(getattr(dz, "rise", None) or 0.0)
         self.dz_margin = float(getattr(dz, "margin", None) or 0.0)

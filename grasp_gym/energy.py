@@ -4,6 +4,7 @@ explicitly named convention (synaptic operations, "SOP") for comparison. Energie
 Network: N0 real-valued observations -> W1 -> N1 LIF neurons (spiking) -> W2 -> N2 non-spiking N-LIF outputs.
 See docs/energy.md for the formulas, the assumptions and the hand check of the paper's table.
 """
+
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -160,8 +161,10 @@ def energy_saving(e_snn: float, e_ann: float) -> float:
 def paper_inputs(alpha_m: float = ALPHA_M_PJ, alpha_a: float = ALPHA_A_PJ) -> tuple[EnergyInputs, EnergyInputs]:
     """The paper's table inputs (SNN r=0.31, r_mem=1; ANN r_in=1, r_out=0.48; B=8192, T=500, 18/256/7)."""
     dims = dict(B=8192, T=500, N0=18, N1=256, N2=7, alpha_m=alpha_m, alpha_a=alpha_a)
-    return (EnergyInputs("SNN", 0.31, 1.0, label="paper", **dims),
-            EnergyInputs("ANN", 1.0, 0.48, label="paper", **dims))
+    return (
+        EnergyInputs("SNN", 0.31, 1.0, label="paper", **dims),
+        EnergyInputs("ANN", 1.0, 0.48, label="paper", **dims),
+    )
 
 
 # ------------------------------------------------------------------------------- SOP convention
@@ -183,9 +186,20 @@ class SopResult:
     T_snn: int  # 1 for the ANN
 
 
-def sop_snn_energy(T_snn: int, sizes: Sequence[int], rates: Sequence[float], *, encoding: str = "direct",
-                   lcc_binary_input: bool = False, leak: bool = False, B: int = 1, T: int = 1,
-                   alpha_m: float = ALPHA_M_PJ, alpha_a: float = ALPHA_A_PJ, label: str = "") -> SopResult:
+def sop_snn_energy(
+    T_snn: int,
+    sizes: Sequence[int],
+    rates: Sequence[float],
+    *,
+    encoding: str = "direct",
+    lcc_binary_input: bool = False,
+    leak: bool = False,
+    B: int = 1,
+    T: int = 1,
+    alpha_m: float = ALPHA_M_PJ,
+    alpha_a: float = ALPHA_A_PJ,
+    label: str = "",
+) -> SopResult:
     """SOP energy of an SNN sizes=(N0, N1, ..., NL); rates[k] = per-step firing rate of spiking layer k+1."""
     sizes = tuple(sizes)
     rates = tuple(rates)
@@ -213,9 +227,17 @@ def sop_snn_energy(T_snn: int, sizes: Sequence[int], rates: Sequence[float], *, 
     return SopResult("SNN", label, macs, acs, leak_updates, per, B * T * per / PJ_PER_MJ, B, T, T_snn)
 
 
-def sop_ann_energy(sizes: Sequence[int], rates: Sequence[float] | None = None, *, sparsity_aware: bool = False,
-                   B: int = 1, T: int = 1, alpha_m: float = ALPHA_M_PJ, alpha_a: float = ALPHA_A_PJ,
-                   label: str = "") -> SopResult:
+def sop_ann_energy(
+    sizes: Sequence[int],
+    rates: Sequence[float] | None = None,
+    *,
+    sparsity_aware: bool = False,
+    B: int = 1,
+    T: int = 1,
+    alpha_m: float = ALPHA_M_PJ,
+    alpha_a: float = ALPHA_A_PJ,
+    label: str = "",
+) -> SopResult:
     """SOP energy of an ANN sizes=(N0, ..., NL): dense MACs, or only non-zero inputs (rates[k] of layer k)."""
     sizes = tuple(sizes)
     if len(sizes) < 2:
@@ -253,27 +275,36 @@ def energy_table_markdown(rows: Sequence[EnergyResult | SopResult]) -> str:
     if not rows:
         return ""
     if all(isinstance(r, EnergyResult) for r in rows):
-        lines = ["| Model | r (r_in) | r_mem (r_out) | B | T | N0 | N1 | N2 | E_final (mJ) |",
-                 "|---|---|---|---|---|---|---|---|---|"]
+        lines = [
+            "| Model | r (r_in) | r_mem (r_out) | B | T | N0 | N1 | N2 | E_final (mJ) |",
+            "|---|---|---|---|---|---|---|---|---|",
+        ]
         for r in rows:
             i = r.inputs
             name = f"{i.model} ({i.label})" if i.label else i.model
-            lines.append(f"| {name} | {i.r1:g} | {i.r2:g} | {i.B} | {i.T} | {i.N0} | {i.N1} | {i.N2} "
-                         f"| {r.total_mj:.2f} |")
+            lines.append(
+                f"| {name} | {i.r1:g} | {i.r2:g} | {i.B} | {i.T} | {i.N0} | {i.N1} | {i.N2} | {r.total_mj:.2f} |"
+            )
     elif all(isinstance(r, SopResult) for r in rows):
-        lines = ["| Model | T_snn | MACs/decision | ACs/decision | leak updates | pJ/decision | E_total (mJ) |",
-                 "|---|---|---|---|---|---|---|"]
+        lines = [
+            "| Model | T_snn | MACs/decision | ACs/decision | leak updates | pJ/decision | E_total (mJ) |",
+            "|---|---|---|---|---|---|---|",
+        ]
         for r in rows:
             name = f"{r.model} ({r.label})" if r.label else r.model
-            lines.append(f"| {name} | {r.T_snn} | {r.macs:.1f} | {r.acs:.1f} | {r.leak_updates:.0f} "
-                         f"| {r.per_decision_pj:.1f} | {r.total_mj:.2f} |")
+            lines.append(
+                f"| {name} | {r.T_snn} | {r.macs:.1f} | {r.acs:.1f} | {r.leak_updates:.0f} "
+                f"| {r.per_decision_pj:.1f} | {r.total_mj:.2f} |"
+            )
     else:
         raise ValueError("rows must be all EnergyResult or all SopResult")
     saving = _saving_of(rows)
     if saving is not None:
-        lines.append(f"| **Energy saving** (first SNN vs first ANN row) | | | | | | | | **{100 * saving:.2f}%** |"
-                     if isinstance(rows[0], EnergyResult) else
-                     f"| **Energy saving** (first SNN vs first ANN row) | | | | | | **{100 * saving:.2f}%** |")
+        lines.append(
+            f"| **Energy saving** (first SNN vs first ANN row) | | | | | | | | **{100 * saving:.2f}%** |"
+            if isinstance(rows[0], EnergyResult)
+            else f"| **Energy saving** (first SNN vs first ANN row) | | | | | | **{100 * saving:.2f}%** |"
+        )
     return "\n".join(lines)
 
 

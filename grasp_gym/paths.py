@@ -3,6 +3,7 @@
 Scripts write under the log root by default and into the repository's tracked folders (results/, benchmarks/,
 docs/, pretrained/) only when a path is given explicitly; nothing that exists is replaced without --force.
 """
+
 from __future__ import annotations
 
 import os

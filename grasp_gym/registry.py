@@ -9,6 +9,7 @@ for the scripts). A library user writes::
     env = task_registry.make_env("franka_grasp_snn", env_cfg, device="cpu")
     runner = task_registry.make_runner(env, train_cfg, log_dir=None, device="cpu")
 """
+
 from __future__ import annotations
 
 import inspect

@@ -1,4 +1,5 @@
 """Seeding: one call seeds python, numpy and torch; each rank of a multi-GPU job gets its own seed."""
+
 from __future__ import annotations
 
 import os

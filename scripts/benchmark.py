@@ -6,6 +6,7 @@ Writes <date>_<card>.json and .md (the card a slug of torch.cuda.get_device_name
 under $GRASP_GYM_LOG_DIR/benchmarks/ (default: the repo's logs/), or into --out (benchmarks/ to publish); a page of the
 same card and day is replaced only with --force.
 """
+
 import argparse
 import datetime
 import json
@@ -90,9 +91,16 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     sections = set(args.sections.split(","))
     card = card_name(args.device)
-    results = {"card": card, "device": args.device, "date": datetime.date.today().isoformat(),
-               "task": args.task, "torch": torch.__version__, "sections": sorted(sections),
-               "argv": sys.argv[1:] if argv is None else list(argv), "runs": []}
+    results = {
+        "card": card,
+        "device": args.device,
+        "date": datetime.date.today().isoformat(),
+        "task": args.task,
+        "torch": torch.__version__,
+        "sections": sorted(sections),
+        "argv": sys.argv[1:] if argv is None else list(argv),
+        "runs": [],
+    }
     stem = os.path.join(args.out, f"{results['date']}_{card_slug(card)}")
     try:
         refuse_existing([stem + ".json", stem + ".md"], args.force)
@@ -116,8 +124,12 @@ def main(argv=None) -> int:
             _save(stem, results)
         if "graph" in sections and n == args.num_envs[0]:
             del env  # the check builds its own envs (same seed): free this one's memory meanwhile
-            build = lambda capture, n=n: make_env(args.task, n, args.device,  # noqa: E731
-                                                  [f"sim.capture_env_step={str(capture).lower()}"])[0]
+            build = lambda capture, n=n: make_env(
+                args.task,
+                n,
+                args.device,  # noqa: E731
+                [f"sim.capture_env_step={str(capture).lower()}"],
+            )[0]
             row["graph_agreement"] = measure_graph_agreement(build, args.graph_steps)
             _save(stem, results)
             env, train_cfg = make_env(args.task, n, args.device)
@@ -151,8 +163,10 @@ def main(argv=None) -> int:
         if "compile" in sections:  # A/B: sim.compile_env_step flipped, its own env built after the other is freed
             flipped = not default_compiled
             env = make_env(args.task, n, args.device, [f"sim.compile_env_step={str(flipped).lower()}"])[0]
-            other = row["compile_flipped"] = {"compile_env_step": flipped,
-                                              **measure_fresh_step(env, args.steps, args.repeats)}
+            other = row["compile_flipped"] = {
+                "compile_env_step": flipped,
+                **measure_fresh_step(env, args.steps, args.repeats),
+            }
             if "physics_steps_per_s" in row:
                 other["env_vs_ceiling"] = other["env_steps_per_s"] / (row["physics_steps_per_s"] / decimation)
             _save(stem, results)

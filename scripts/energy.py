@@ -8,6 +8,7 @@
 Modes are a mutually exclusive group; a mode is a function run_<mode>(args) -> dict registered in MODES, so a
 measuring mode (e.g. --task NAME [--load_run ...] on trained checkpoints) is added beside --paper.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -29,19 +30,30 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--checkpoint", type=int, default=-1, help="SNN checkpoint iteration (default: the last)")
     p.add_argument("--ann_task", default=None, help="ANN task (default: --task with _snn -> _ann)")
     p.add_argument("--ann_load_run", default=None, help="ANN run folder (default: the latest)")
-    p.add_argument("--num_envs", type=int, default=None, help="envs rolled out to measure rates (default: the task's, "
-                   "env.cpu_num_envs on the CPU)")
+    p.add_argument(
+        "--num_envs",
+        type=int,
+        default=None,
+        help="envs rolled out to measure rates (default: the task's, env.cpu_num_envs on the CPU)",
+    )
     p.add_argument("--steps", type=int, default=100, help="decisions rolled out to measure rates")
     p.add_argument("--batch", type=int, default=8192, help="B of the energy formulas (the paper's 8192)")
     p.add_argument("--device", default=None, help="cpu | cuda:N (default: cuda:0 if available)")
-    p.add_argument("--t_snn", type=int, default=8,
-                   help="SNN timesteps per decision for the SOP convention (assumed; the paper gives none)")
+    p.add_argument(
+        "--t_snn",
+        type=int,
+        default=8,
+        help="SNN timesteps per decision for the SOP convention (assumed; the paper gives none)",
+    )
     p.add_argument("--alpha_m", type=float, default=E.ALPHA_M_PJ, help="energy of a multiplication (pJ)")
     p.add_argument("--alpha_a", type=float, default=E.ALPHA_A_PJ, help="energy of an addition (pJ)")
     p.add_argument("--json", metavar="PATH", default=None, help="also write the tables as JSON to PATH")
-    p.add_argument("--out", metavar="DIR", default=None,
-                   help="--task: folder of energy.md/json (default: beside the SNN checkpoint, logs/play/ for a "
-                        "tracked one)")
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        default=None,
+        help="--task: folder of energy.md/json (default: beside the SNN checkpoint, logs/play/ for a tracked one)",
+    )
     p.add_argument("--force", action="store_true", help="replace files that exist")
     return p
 
@@ -53,8 +65,10 @@ def run_paper(args) -> dict:
     print("## Paper convention (Eq. snn_energy / ann_energy), paper's inputs\n")
     print(E.energy_table_markdown(paper_rows))
     s, a = paper_rows
-    print(f"\nE_SNN = {s.total_mj:.2f} mJ, E_ANN = {a.total_mj:.2f} mJ, "
-          f"saving = {100 * E.energy_saving(s.total_mj, a.total_mj):.2f} %")
+    print(
+        f"\nE_SNN = {s.total_mj:.2f} mJ, E_ANN = {a.total_mj:.2f} mJ, "
+        f"saving = {100 * E.energy_saving(s.total_mj, a.total_mj):.2f} %"
+    )
 
     # SOP: the paper's r is "fired at least once in the sample"; the SOP needs a per-step rate, which lies
     # between r / T_snn (every firing neuron fires exactly once) and r (it fires at every step)
@@ -64,14 +78,25 @@ def run_paper(args) -> dict:
     sop_rows = [
         E.sop_snn_energy(t, sizes, (r,), encoding="direct", label=f"direct, rate/step={r:g}", **dims),
         E.sop_ann_energy(sizes, label="dense", **dims),
-        E.sop_ann_energy(sizes, (ann_in.r1, ann_in.r2), sparsity_aware=True,
-                         label=f"sparsity-aware r_in={ann_in.r1:g}, r_out={ann_in.r2:g}", **dims),
+        E.sop_ann_energy(
+            sizes,
+            (ann_in.r1, ann_in.r2),
+            sparsity_aware=True,
+            label=f"sparsity-aware r_in={ann_in.r1:g}, r_out={ann_in.r2:g}",
+            **dims,
+        ),
         E.sop_snn_energy(t, sizes, (r / t,), encoding="direct", label=f"direct, rate/step={r:g}/T_snn", **dims),
-        E.sop_snn_energy(t, sizes, (r,), encoding="direct", leak=True, label=f"direct, rate/step={r:g}, leak",
-                         **dims),
+        E.sop_snn_energy(t, sizes, (r,), encoding="direct", leak=True, label=f"direct, rate/step={r:g}, leak", **dims),
         E.sop_snn_energy(t, sizes, (r,), encoding="lcc", label=f"LCC as real input, rate/step={r:g}", **dims),
-        E.sop_snn_energy(t, sizes, (r,), encoding="lcc", lcc_binary_input=True,
-                         label=f"LCC as binary spikes, rate/step={r:g}", **dims),
+        E.sop_snn_energy(
+            t,
+            sizes,
+            (r,),
+            encoding="lcc",
+            lcc_binary_input=True,
+            label=f"LCC as binary spikes, rate/step={r:g}",
+            **dims,
+        ),
     ]
     print(f"\n## SOP convention, same inputs, T_snn = {t} (ASSUMED: the paper does not state T_snn)\n")
     print(E.energy_table_markdown(sop_rows))

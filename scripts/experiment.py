@@ -8,6 +8,7 @@ $GRASP_GYM_LOG_DIR/experiments/<date>_<time>/ (default: the repo's logs/), or in
 are replaced only with --force. To publish, draw the page into results/<date>_<card>_<what>/ with report: it keeps
 the README, the figures and summary.csv/json, and no raw runs.
 """
+
 import argparse
 import glob
 import json
@@ -55,8 +56,12 @@ def parse_args(argv=None):
         if unknown:
             p.error(f"unknown tasks {unknown}; registered: {', '.join(_registered_tasks())}")
         args.out = args.out or os.path.join(log_root(), "experiments", time.strftime("%Y-%m-%d_%H-%M-%S"))
-        taken = [f"{t}_seed{s}" for s in args.seeds for t in args.tasks
-                 if os.path.exists(os.path.join(args.out, "runs", f"{t}_seed{s}"))]
+        taken = [
+            f"{t}_seed{s}"
+            for s in args.seeds
+            for t in args.tasks
+            if os.path.exists(os.path.join(args.out, "runs", f"{t}_seed{s}"))
+        ]
         if taken and not args.force:
             p.error(f"{os.path.join(args.out, 'runs', taken[0])} exists: pass --force to replace it, or another --out")
     return args
@@ -77,8 +82,15 @@ def _experiment_name(task):
 
 def _train_command(args, task, seed, run_name, max_iterations=None):
     iterations = args.max_iterations if max_iterations is None else max_iterations
-    cmd = [sys.executable, os.path.join(SCRIPTS, "train.py"), f"--task={task}", f"--seed={seed}",
-           f"--run_name={run_name}", f"--max_iterations={iterations}", "--headless"]
+    cmd = [
+        sys.executable,
+        os.path.join(SCRIPTS, "train.py"),
+        f"--task={task}",
+        f"--seed={seed}",
+        f"--run_name={run_name}",
+        f"--max_iterations={iterations}",
+        "--headless",
+    ]
     if args.num_envs:
         cmd.append(f"--num_envs={args.num_envs}")
     for item in args.overrides:
@@ -102,10 +114,20 @@ def warm_up(args) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         env = {**os.environ, "GRASP_GYM_LOG_DIR": tmp}
         first, rest = args.tasks[:1], args.tasks[1:]
-        for batch in [first] + [rest[i:i + args.parallel] for i in range(0, len(rest), args.parallel)]:
-            procs = [(task, subprocess.Popen(_train_command(args, task, args.seeds[0], "warmup", max_iterations=1),
-                                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True))
-                     for task in batch]
+        for batch in [first] + [rest[i : i + args.parallel] for i in range(0, len(rest), args.parallel)]:
+            procs = [
+                (
+                    task,
+                    subprocess.Popen(
+                        _train_command(args, task, args.seeds[0], "warmup", max_iterations=1),
+                        env=env,
+                        stdout=subprocess.DEVNULL,
+                        stderr=subprocess.PIPE,
+                        text=True,
+                    ),
+                )
+                for task in batch
+            ]
             for task, proc in procs:
                 _, err = proc.communicate()
                 if proc.returncode != 0:
@@ -128,8 +150,12 @@ def train_all(args, stamp):
             log = open(os.path.join(args.out, f"train_{task}_seed{seed}.log"), "w")
             # SIGINT at the default even where this script runs in the background (a shell hands it down ignored):
             # max_seconds stops a run with it
-            proc = subprocess.Popen(_train_command(args, task, seed, run_name), stdout=log, stderr=subprocess.STDOUT,
-                                    preexec_fn=_default_sigint)
+            proc = subprocess.Popen(
+                _train_command(args, task, seed, run_name),
+                stdout=log,
+                stderr=subprocess.STDOUT,
+                preexec_fn=_default_sigint,
+            )
             running.append((proc, task, seed, run_name, time.time(), log))
             print(f"[experiment] started {task} seed {seed}")
         for item in list(running):
@@ -182,12 +208,20 @@ def evaluate_all(args, collected: dict, concurrent: int) -> dict:
     card = torch.cuda.get_device_name(0) if torch.cuda.is_available() else "cpu"
     pending, evaluated = list(collected.items()), {}
     while pending:
-        batch, pending = pending[: args.parallel], pending[args.parallel:]
+        batch, pending = pending[: args.parallel], pending[args.parallel :]
         procs = []
         for (task, seed), (run_dir, out, checkpoint) in batch:
-            play = [sys.executable, os.path.join(SCRIPTS, "play.py"), f"--task={task}", f"--load_run={run_dir}",
-                    f"--episodes={args.eval_episodes}", f"--num_envs={min(args.eval_episodes, 1000)}", "--headless",
-                    "--no_progress", "--curve"]  # every checkpoint: success vs env steps of the deterministic policy
+            play = [
+                sys.executable,
+                os.path.join(SCRIPTS, "play.py"),
+                f"--task={task}",
+                f"--load_run={run_dir}",
+                f"--episodes={args.eval_episodes}",
+                f"--num_envs={min(args.eval_episodes, 1000)}",
+                "--headless",
+                "--no_progress",
+                "--curve",
+            ]  # every checkpoint: success vs env steps of the deterministic policy
             procs.append((task, seed, run_dir, out, checkpoint, subprocess.Popen(play)))
         for task, seed, run_dir, out, checkpoint, proc in procs:
             if proc.wait() != 0:
@@ -196,10 +230,17 @@ def evaluate_all(args, collected: dict, concurrent: int) -> dict:
             stem = f"{os.path.splitext(checkpoint)[0]}_{args.eval_episodes}ep"  # play.py's file names
             for source, name in ((f"eval_{stem}.json", "eval.json"), (f"eval_curve_{stem}.json", "eval_curve.json")):
                 shutil.copy(os.path.join(run_dir, source), os.path.join(out, name))
-            meta = {"task": task, "seed": seed, "run_dir": os.path.relpath(run_dir, GRASP_GYM_ROOT_DIR), "card": card,
-                    "git_commit": _git_commit(),
-                    "checkpoint": checkpoint, "concurrent_runs": concurrent,
-                    "max_iterations": args.max_iterations, "overrides": args.overrides}
+            meta = {
+                "task": task,
+                "seed": seed,
+                "run_dir": os.path.relpath(run_dir, GRASP_GYM_ROOT_DIR),
+                "card": card,
+                "git_commit": _git_commit(),
+                "checkpoint": checkpoint,
+                "concurrent_runs": concurrent,
+                "max_iterations": args.max_iterations,
+                "overrides": args.overrides,
+            }
             with open(os.path.join(out, "meta.json"), "w") as f:
                 json.dump(meta, f, indent=1)
             evaluated[(task, seed)] = run_dir
@@ -223,8 +264,14 @@ def measure_energy(args, run_dirs: dict) -> None:
     if not seeds:
         return
     snn, ann = run_dirs[("franka_grasp_snn", seeds[0])], run_dirs[("franka_grasp_ann", seeds[0])]
-    cmd = [sys.executable, os.path.join(SCRIPTS, "energy.py"), "--task=franka_grasp_snn", f"--load_run={snn}",
-           f"--ann_load_run={ann}", f"--out={args.out}"] + (["--force"] if args.force else [])
+    cmd = [
+        sys.executable,
+        os.path.join(SCRIPTS, "energy.py"),
+        "--task=franka_grasp_snn",
+        f"--load_run={snn}",
+        f"--ann_load_run={ann}",
+        f"--out={args.out}",
+    ] + (["--force"] if args.force else [])
     subprocess.run(cmd, check=True)
 
 

@@ -11,6 +11,7 @@ checkpoint is newest and its highest checkpoint, unless named. The policy acts d
 action). Outputs go beside the checkpoint (a checkpoint in a tracked folder of the repo, such as pretrained/: under
 logs/play/ instead), or into --out; a file that exists is replaced only with --force.
 """
+
 import json
 import os
 import sys
@@ -24,23 +25,54 @@ PLAY_EPISODES = 1000  # episodes evaluated on a GPU; on the CPU one per env (env
 PLAY_NUM_ENVS = 1000  # worlds on a GPU; on the CPU the task's env.cpu_num_envs caps it (config/device_defaults.py)
 
 PLAY_PARAMETERS = [
-    {"name": "--episodes", "type": cli.positive_int, "default": None,
-     "help": f"episodes to evaluate (default {PLAY_EPISODES} on a GPU, one per env on the CPU)"},
-    {"name": "--no_eval", "action": "store_true", "default": False,
-     "help": "skip the evaluation (e.g. only --export or --video)"},
+    {
+        "name": "--episodes",
+        "type": cli.positive_int,
+        "default": None,
+        "help": f"episodes to evaluate (default {PLAY_EPISODES} on a GPU, one per env on the CPU)",
+    },
+    {
+        "name": "--no_eval",
+        "action": "store_true",
+        "default": False,
+        "help": "skip the evaluation (e.g. only --export or --video)",
+    },
     {"name": "--video", "action": "store_true", "default": False, "help": "write an MP4 of the policy"},
     {"name": "--video_envs", "type": cli.positive_int, "default": 1, "help": "worlds shown in the video, tiled"},
-    {"name": "--video_steps", "type": cli.positive_int, "default": None,
-     "help": "decisions filmed (default 1 episode)"},
-    {"name": "--export", "nargs": "?", "const": DEFAULT_FORMATS, "default": None, "metavar": "FORMATS",
-     "help": f"export the actor into exported/<checkpoint>/ (comma list, default {DEFAULT_FORMATS})"},
+    {
+        "name": "--video_steps",
+        "type": cli.positive_int,
+        "default": None,
+        "help": "decisions filmed (default 1 episode)",
+    },
+    {
+        "name": "--export",
+        "nargs": "?",
+        "const": DEFAULT_FORMATS,
+        "default": None,
+        "metavar": "FORMATS",
+        "help": f"export the actor into exported/<checkpoint>/ (comma list, default {DEFAULT_FORMATS})",
+    },
     {"name": "--no_progress", "action": "store_true", "default": False, "help": "no progress bars"},
-    {"name": "--curve", "action": "store_true", "default": False,
-     "help": "evaluate every checkpoint of the run up to the chosen one (oldest first) too"},
-    {"name": "--geometry", "action": "store_true", "default": False,
-     "help": "trace one episode's grasp geometry (mean over envs per decision)"},
-    {"name": "--out", "type": str, "default": None, "metavar": "DIR",
-     "help": "folder for every output (default: beside the checkpoint, or logs/play/ for a tracked one)"},
+    {
+        "name": "--curve",
+        "action": "store_true",
+        "default": False,
+        "help": "evaluate every checkpoint of the run up to the chosen one (oldest first) too",
+    },
+    {
+        "name": "--geometry",
+        "action": "store_true",
+        "default": False,
+        "help": "trace one episode's grasp geometry (mean over envs per decision)",
+    },
+    {
+        "name": "--out",
+        "type": str,
+        "default": None,
+        "metavar": "DIR",
+        "help": "folder for every output (default: beside the checkpoint, or logs/play/ for a tracked one)",
+    },
     {"name": "--force", "action": "store_true", "default": False, "help": "replace outputs that exist"},
 ]
 
@@ -147,18 +179,27 @@ def play(args) -> dict | None:
     if not args.no_eval:
         rounds = -(-args.episodes // env.num_envs)
         why = "" if episodes_given or not on_cpu else " (the CPU default: one episode per env; --episodes to change)"
-        print(f"[play] evaluating {args.episodes} episodes{why} on {env.num_envs} envs ({env.device}), up to "
-              f"{rounds} episode(s) per env of {env.max_episode_length} decisions")
+        print(
+            f"[play] evaluating {args.episodes} episodes{why} on {env.num_envs} envs ({env.device}), up to "
+            f"{rounds} episode(s) per env of {env.max_episode_length} decisions"
+        )
         curve = evaluate_curve(env, runner, path, args, progress) if args.curve else None
         result = evaluate_policy(env, policy, args.episodes, progress=progress)
-        result.update({"task": args.task, "checkpoint": path, "iteration": runner.current_learning_iteration,
-                       "device": str(env.device)})
+        result.update(
+            {
+                "task": args.task,
+                "checkpoint": path,
+                "iteration": runner.current_learning_iteration,
+                "device": str(env.device),
+            }
+        )
         print(format_table(result))
         _write_json(outputs["eval"], result)
         print(f"[play] wrote {outputs['eval']}")
         if curve is not None:
-            _write_json(outputs["curve"], {"task": args.task, "episodes_per_point": args.episodes,
-                                           "points": curve + [result]})
+            _write_json(
+                outputs["curve"], {"task": args.task, "episodes_per_point": args.episodes, "points": curve + [result]}
+            )
             print(f"[play] wrote {outputs['curve']}")
 
     if args.geometry:
@@ -172,10 +213,13 @@ def play(args) -> dict | None:
 
     if args.video:
         os.makedirs(os.path.dirname(outputs["video"]), exist_ok=True)
-        info = record_video(env, policy, outputs["video"], env_ids=range(args.video_envs),
-                            num_steps=args.video_steps, progress=progress)
-        print(f"[play] wrote {outputs['video']}: {info['frames']} frames at {info['fps']:g} fps of env(s) "
-              f"{info['envs']}, camera '{info['camera']}', MUJOCO_GL={backend}")
+        info = record_video(
+            env, policy, outputs["video"], env_ids=range(args.video_envs), num_steps=args.video_steps, progress=progress
+        )
+        print(
+            f"[play] wrote {outputs['video']}: {info['frames']} frames at {info['fps']:g} fps of env(s) "
+            f"{info['envs']}, camera '{info['camera']}', MUJOCO_GL={backend}"
+        )
     return result
 
 

@@ -5,6 +5,7 @@ python scripts/profile_step.py --set sim.compile_env_step=false       # the step
 Prints (and with --out writes) one summary line (wall ms per step, summed GPU kernel ms per step, kernels per step,
 warp's share) and the profiler's table. Random actions, as benchmark.py's env section.
 """
+
 import argparse
 import os
 import sys
@@ -71,12 +72,14 @@ def main(argv=None) -> int:
     warp_ms = sum(e.self_device_time_total for e in kernels if is_warp_kernel(e.key)) / 1e3 / args.steps
     count = sum(e.count for e in kernels) / args.steps
     warp_count = sum(e.count for e in kernels if is_warp_kernel(e.key)) / args.steps
-    lines = [f"{args.num_envs} envs: wall {wall_ms:.3f} ms/step, GPU kernels {gpu_ms:.3f} ms/step, {count:.0f} "
-             f"kernels/step",
-             f"warp kernels {warp_ms:.3f} ms/step ({warp_count:.0f} kernels), others (torch, inductor, copies) "
-             f"{gpu_ms - warp_ms:.3f} ms/step ({count - warp_count:.0f} kernels); step compiled: {env.step_compiled}",
-             events.table(sort_by="self_device_time_total" if cuda else "self_cpu_time_total", row_limit=40,
-                          max_name_column_width=70)]
+    lines = [
+        f"{args.num_envs} envs: wall {wall_ms:.3f} ms/step, GPU kernels {gpu_ms:.3f} ms/step, {count:.0f} kernels/step",
+        f"warp kernels {warp_ms:.3f} ms/step ({warp_count:.0f} kernels), others (torch, inductor, copies) "
+        f"{gpu_ms - warp_ms:.3f} ms/step ({count - warp_count:.0f} kernels); step compiled: {env.step_compiled}",
+        events.table(
+            sort_by="self_device_time_total" if cuda else "self_cpu_time_total", row_limit=40, max_name_column_width=70
+        ),
+    ]
     report = "\n".join(lines)
     print(report)
     if args.out:

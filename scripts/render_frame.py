@@ -1,4 +1,5 @@
 """Render one offscreen frame of the grasp scene (keyframe "home") to a PNG: python scripts/render_frame.py."""
+
 import argparse
 import os
 import sys
@@ -8,8 +9,15 @@ from grasp_gym.eval.video import select_gl_backend
 from grasp_gym.paths import log_root, refuse_existing
 
 
-def render(out: str, camera: str, width: int, height: int, distance: float | None, azimuth: float | None,
-           elevation: float | None) -> str:
+def render(
+    out: str,
+    camera: str,
+    width: int,
+    height: int,
+    distance: float | None,
+    azimuth: float | None,
+    elevation: float | None,
+) -> str:
     """Write the PNG of the scene seen from the MJCF camera, or from a free camera when any angle is given."""
     import imageio.v2 as imageio
     import mujoco
@@ -41,8 +49,12 @@ def render(out: str, camera: str, width: int, height: int, distance: float | Non
 def main(argv=None) -> int:
     """Parse the arguments, choose a headless GL backend (EGL, else OSMesa) and render."""
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--out", default=None, help="PNG path (default <log root>/render/grasp_scene.png; the README's "
-                        "picture is docs/images/grasp_scene.png)")
+    parser.add_argument(
+        "--out",
+        default=None,
+        help="PNG path (default <log root>/render/grasp_scene.png; the README's "
+        "picture is docs/images/grasp_scene.png)",
+    )
     parser.add_argument("--force", action="store_true", help="replace --out if it exists")
     parser.add_argument("--camera", default="overview", help="named MJCF camera")
     parser.add_argument("--width", type=int, default=960)

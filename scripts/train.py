@@ -1,4 +1,5 @@
 """Train a registered task with rsl-rl-lib 5's OnPolicyRunner: python scripts/train.py --task=franka_grasp_snn."""
+
 import os
 import shlex
 import sys
@@ -13,8 +14,12 @@ from grasp_gym.rl.run_folder import new_run_dir
 from grasp_gym.seeding import rank_seed, set_seed
 
 TRAIN_FLAGS = [
-    {"name": "--distributed", "action": "store_true", "default": False,
-     "help": "multi-GPU under torchrun: one rank per GPU (cuda:LOCAL_RANK), num_envs per rank, rank 0 logs"},
+    {
+        "name": "--distributed",
+        "action": "store_true",
+        "default": False,
+        "help": "multi-GPU under torchrun: one rank per GPU (cuda:LOCAL_RANK), num_envs per rank, rank 0 logs",
+    },
 ]
 
 
@@ -29,17 +34,25 @@ def train(args) -> str | None:
         runner_cfg.resume_path = cli.checkpoint_to_load(args, train_cfg)
     # each rank draws its own worlds (seed + rank); the drawn seed of seed -1 is what the run folder records
     train_cfg.seed = set_seed(rank_seed(train_cfg.seed, dist.rank))
-    print(f"[train] building {args.task}: warp compiles its kernels now on first use (minutes on a fresh machine, "
-          "seconds once cached in ~/.cache/warp)")
+    print(
+        f"[train] building {args.task}: warp compiles its kernels now on first use (minutes on a fresh machine, "
+        "seconds once cached in ~/.cache/warp)"
+    )
     env = task_registry.make_env(args.task, env_cfg, args.sim_device, args.headless)
     # rsl-rl all-reduces gradients over ranks itself (WORLD_SIZE > 1); only rank 0 writes a run folder
-    log_dir = new_run_dir(os.path.join(log_root(), runner_cfg.experiment_name), runner_cfg.run_name) \
-        if dist.is_main else None
+    log_dir = (
+        new_run_dir(os.path.join(log_root(), runner_cfg.experiment_name), runner_cfg.run_name) if dist.is_main else None
+    )
     runner = task_registry.make_runner(env, train_cfg, log_dir, args.rl_device)
-    cpu_default = " (the CPU default; use --max_iterations to change)" if (
-        args.max_iterations is None and str(env.device).startswith("cpu")) else ""
-    print(f"[train] {args.task}: {env.num_envs} envs on {env.device}, {runner_cfg.max_iterations} iterations"
-          f"{cpu_default}, logging to {log_dir}")
+    cpu_default = (
+        " (the CPU default; use --max_iterations to change)"
+        if (args.max_iterations is None and str(env.device).startswith("cpu"))
+        else ""
+    )
+    print(
+        f"[train] {args.task}: {env.num_envs} envs on {env.device}, {runner_cfg.max_iterations} iterations"
+        f"{cpu_default}, logging to {log_dir}"
+    )
     try:
         runner.learn(num_learning_iterations=runner_cfg.max_iterations, init_at_random_ep_len=True)
     except KeyboardInterrupt:

@@ -1,4 +1,5 @@
 """Shared fixtures: one small CPU env per session (warp compiles kernels once and caches them)."""
+
 import pytest
 from helpers import make_cpu_env
 

@@ -1,4 +1,5 @@
 """Small configs and a fake VecEnv for the registry, runner and command-line tests (no simulator needed)."""
+
 import torch
 from rsl_rl.env import VecEnv
 from tensordict import TensorDict

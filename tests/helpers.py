@@ -1,4 +1,5 @@
 """Helpers shared by the tests: small CPU envs of the registered tasks, scripted states, script runs."""
+
 import os
 import subprocess
 import sys
@@ -35,8 +36,9 @@ def run_script(script, *args, log_dir, timeout=300, device="cpu"):
     cmd = [sys.executable, os.path.join(GRASP_GYM_ROOT_DIR, "scripts", script)]
     if script in ("train.py", "play.py"):
         cmd += ["--sim_device", device]
-    return subprocess.run(cmd + list(args), env=env, cwd=GRASP_GYM_ROOT_DIR, capture_output=True, text=True,
-                          timeout=timeout)
+    return subprocess.run(
+        cmd + list(args), env=env, cwd=GRASP_GYM_ROOT_DIR, capture_output=True, text=True, timeout=timeout
+    )
 
 
 def snapshot(root):

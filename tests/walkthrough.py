@@ -1,4 +1,5 @@
 """docs/new_task.md: its python blocks grouped by the `File: <path>` line before them (for the doc tests)."""
+
 import os
 import re
 
@@ -6,8 +7,10 @@ from grasp_gym import GRASP_GYM_ROOT_DIR
 
 DOC = os.path.join(GRASP_GYM_ROOT_DIR, "docs", "new_task.md")
 TASK = "franka_reach_snn"
-SOURCES = [os.path.join(GRASP_GYM_ROOT_DIR, "grasp_gym", "envs", *p) for p in
-           [("franka", "franka_reach.py"), ("franka", "franka_reach_config.py"), ("__init__.py",)]]
+SOURCES = [
+    os.path.join(GRASP_GYM_ROOT_DIR, "grasp_gym", "envs", *p)
+    for p in [("franka", "franka_reach.py"), ("franka", "franka_reach_config.py"), ("__init__.py",)]
+]
 
 
 def read(path):

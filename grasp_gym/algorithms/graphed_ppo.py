@@ -52,8 +52,15 @@ class GraphedPPO(PPO):
     # ------------------------------------------------------------------ update
     def _falls_back(self) -> bool:
         """True where the update needs what the graphed step does not do (then rsl-rl's own update runs)."""
-        return bool(self.actor.is_recurrent or self.critic.is_recurrent or self.rnd or self.symmetry
-                    or self.is_multi_gpu or self.use_mixed_precision or self.normalize_advantage_per_mini_batch)
+        return bool(
+            self.actor.is_recurrent
+            or self.critic.is_recurrent
+            or self.rnd
+            or self.symmetry
+            or self.is_multi_gpu
+            or self.use_mixed_precision
+            or self.normalize_advantage_per_mini_batch
+        )
 
     def update(self) -> dict[str, float]:
         """Optimization epochs over the stored rollout; returns the mean losses like rsl-rl's PPO.update."""
@@ -72,8 +79,10 @@ class GraphedPPO(PPO):
         indices = torch.randperm(self.num_mini_batches * mini_batch, requires_grad=False, device=self.device)
         sources = self._flat_sources()
         if self._static is None:
-            self._static = {key: torch.empty((mini_batch, *src.shape[1:]), dtype=src.dtype, device=self.device)
-                            for key, src in sources.items()}
+            self._static = {
+                key: torch.empty((mini_batch, *src.shape[1:]), dtype=src.dtype, device=self.device)
+                for key, src in sources.items()
+            }
         self.loss_sums.zero_()
         for _ in range(self.num_learning_epochs):
             for i in range(self.num_mini_batches):
@@ -96,9 +105,13 @@ class GraphedPPO(PPO):
         st = self.storage
         obs = st.observations.flatten(0, 1)
         sources = {f"obs/{key}": obs[key] for key in obs.keys()}
-        sources.update(actions=st.actions.flatten(0, 1), values=st.values.flatten(0, 1),
-                       returns=st.returns.flatten(0, 1), old_log_prob=st.actions_log_prob.flatten(0, 1),
-                       advantages=st.advantages.flatten(0, 1))
+        sources.update(
+            actions=st.actions.flatten(0, 1),
+            values=st.values.flatten(0, 1),
+            returns=st.returns.flatten(0, 1),
+            old_log_prob=st.actions_log_prob.flatten(0, 1),
+            advantages=st.advantages.flatten(0, 1),
+        )
         for k, p in enumerate(st.distribution_params):  # type: ignore
             sources[f"old_dist/{k}"] = p.flatten(0, 1)
         return sources
@@ -116,8 +129,11 @@ class GraphedPPO(PPO):
     def _mini_batch_step(self) -> None:
         """rsl-rl's per-mini-batch arithmetic (ppo.py, feed-forward path) with no host read."""
         b = self._static
-        obs = TensorDict({key[4:]: v for key, v in b.items() if key.startswith("obs/")},
-                         batch_size=[b["actions"].shape[0]], device=self.device)
+        obs = TensorDict(
+            {key[4:]: v for key, v in b.items() if key.startswith("obs/")},
+            batch_size=[b["actions"].shape[0]],
+            device=self.device,
+        )
         old_dist = tuple(b[f"old_dist/{k}"] for k in range(sum(key.startswith("old_dist/") for key in b)))
         # the distribution is refreshed without drawing a sample (rsl-rl draws one and discards it)
         self.actor.distribution.update(self.actor.mlp(self.actor.get_latent(obs)))
@@ -154,8 +170,9 @@ class GraphedPPO(PPO):
         """Warm up on a side stream (compiles, allocates Adam state), undo its effect, record one step."""
         params = [p for g in self.optimizer.param_groups for p in g["params"]]
         saved_params = [p.detach().clone() for p in params]
-        saved_state = {p: {k: v.clone() for k, v in self.optimizer.state[p].items()} for p in params
-                       if p in self.optimizer.state}
+        saved_state = {
+            p: {k: v.clone() for k, v in self.optimizer.state[p].items()} for p in params if p in self.optimizer.state
+        }
         saved_lr, saved_sums = self.lr_tensor.clone(), self.loss_sums.clone()
         side = torch.cuda.Stream()
         side.wait_stream(torch.cuda.current_stream())
@@ -176,8 +193,11 @@ class GraphedPPO(PPO):
         self._graph = torch.cuda.CUDAGraph()
         with torch.cuda.graph(self._graph):
             self._mini_batch_step()
-        self._normalizer_std = [(m, m._std) for m in chain(self.actor.modules(), self.critic.modules())
-                                if isinstance(m, EmpiricalNormalization)]
+        self._normalizer_std = [
+            (m, m._std)
+            for m in chain(self.actor.modules(), self.critic.modules())
+            if isinstance(m, EmpiricalNormalization)
+        ]
 
     def _keep_normalizer_buffers(self) -> None:
         """EmpiricalNormalization.update rebinds `_std` to a new tensor; copy it back into the one the graph reads."""

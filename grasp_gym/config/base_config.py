@@ -1,4 +1,5 @@
 """BaseConfig: nested config classes that instantiate themselves recursively (legged_gym idiom)."""
+
 import copy
 import inspect
 

@@ -3,6 +3,7 @@
 A NaN reward scale or a negative time step would otherwise train without a word (the env turns a non-finite
 reward term into 0); these checks turn them into a one-line ValueError before anything is built.
 """
+
 from __future__ import annotations
 
 import math

@@ -1,4 +1,5 @@
 """The sizes a config takes on the CPU: fewer envs and iterations, so a run without a GPU is short and visible."""
+
 from __future__ import annotations
 
 

@@ -1,4 +1,5 @@
 """Field reflection of config objects: which attributes are fields or sections, nested dicts, fresh copies."""
+
 from __future__ import annotations
 
 import copy

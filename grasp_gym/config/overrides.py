@@ -1,4 +1,5 @@
 """--set overrides: 'section.field=value' items parsed as Python literals and applied to configs, type-checked."""
+
 from __future__ import annotations
 
 import ast
@@ -21,8 +22,9 @@ def _parse_value(path: str, raw: str, default):
                 return float(text)  # inf, nan
             except ValueError:
                 pass
-        raise ValueError(f"cannot parse value {raw!r} for '{path}' as a Python literal (quote strings: "
-                         "'\"...\"')") from None
+        raise ValueError(
+            f"cannot parse value {raw!r} for '{path}' as a Python literal (quote strings: '\"...\"')"
+        ) from None
     keeps_bool = is_tristate(default) and isinstance(value, bool)
     if isinstance(default, str) and not isinstance(value, str) and not keeps_bool:
         return raw  # e.g. run_name=2024 stays the text the user typed
@@ -37,21 +39,25 @@ def _apply_one(cfg, root: str, dotted: str, raw: str) -> None:
         full = root + ".".join(parts[: i + 1])
         keys = list(node.keys()) if isinstance(node, dict) else field_names(node)
         if part not in keys:
-            raise ValueError(f"unknown config path '{root}{dotted}': '{where}' has no field '{part}'; "
-                             f"valid fields: {', '.join(sorted(map(str, keys)))}")
+            raise ValueError(
+                f"unknown config path '{root}{dotted}': '{where}' has no field '{part}'; "
+                f"valid fields: {', '.join(sorted(map(str, keys)))}"
+            )
         child = node[part] if isinstance(node, dict) else getattr(node, part)
         if i == len(parts) - 1:
             if is_section(child):
-                raise ValueError(f"'{full}' is a config section, not a field; set one of: "
-                                 f"{', '.join(sorted(field_names(child)))}")
+                raise ValueError(
+                    f"'{full}' is a config section, not a field; set one of: {', '.join(sorted(field_names(child)))}"
+                )
             value = coerce(full, child, _parse_value(full, raw, child))
             if isinstance(node, dict):
                 node[part] = value
             else:
                 setattr(node, part, value)
         elif not (is_section(child) or isinstance(child, dict)):
-            raise ValueError(f"unknown config path '{root}{dotted}': '{full}' is a {type_name(child)} field, "
-                             "not a section")
+            raise ValueError(
+                f"unknown config path '{root}{dotted}': '{full}' is a {type_name(child)} field, not a section"
+            )
         node, where = child, full
 
 
@@ -70,6 +76,6 @@ def apply_overrides(env_cfg, train_cfg, overrides: list[str] | None) -> None:
         key, raw = split_override(item)
         if key.startswith("train."):
             if train_cfg is not None:
-                _apply_one(train_cfg, "train.", key[len("train."):], raw)
+                _apply_one(train_cfg, "train.", key[len("train.") :], raw)
         elif env_cfg is not None:
             _apply_one(env_cfg, "", key, raw)

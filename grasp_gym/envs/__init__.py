@@ -1,4 +1,5 @@
 """Task registration: every task name users can pass to --task."""
+
 from grasp_gym.envs.franka.franka_grasp import FrankaGrasp
 from grasp_gym.envs.franka.franka_grasp_config import (
     FrankaGraspAnnCfgPPO,

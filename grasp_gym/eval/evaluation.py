@@ -1,4 +1,5 @@
 """evaluate_policy: deterministic roll-outs on a VecEnv -> success rates with Wilson 95 % intervals, returns, times."""
+
 from __future__ import annotations
 
 import math
@@ -57,8 +58,11 @@ def evaluate_policy(env, policy, num_episodes: int, progress: bool = True) -> di
     count = torch.zeros(n, dtype=torch.long, device=dev)
     ret = torch.zeros(n, device=dev)
     length = torch.zeros(n, dtype=torch.long, device=dev)  # decisions of each world's running episode
-    sums = {"return": torch.zeros((), device=dev), "return_sq": torch.zeros((), device=dev),
-            "terminated": torch.zeros((), device=dev)}
+    sums = {
+        "return": torch.zeros((), device=dev),
+        "return_sq": torch.zeros((), device=dev),
+        "terminated": torch.zeros((), device=dev),
+    }
     flag_sums: dict[str, torch.Tensor] = {}
     time_sums: dict[str, list[torch.Tensor]] = {}  # name -> [sum of decisions, episodes where it happened]
     # every episode ends by the time-out, so this many steps always suffice; more means the env never ends
@@ -67,14 +71,21 @@ def evaluate_policy(env, policy, num_episodes: int, progress: bool = True) -> di
 
     start, steps, done_total = time.perf_counter(), 0, 0
     # the bar counts decisions, so it moves from the first step (episodes all end together at the time-out)
-    bar = tqdm(total=int(quota.max()) * int(env.max_episode_length), desc="evaluate", unit="step",
-               disable=not progress, leave=False)
+    bar = tqdm(
+        total=int(quota.max()) * int(env.max_episode_length),
+        desc="evaluate",
+        unit="step",
+        disable=not progress,
+        leave=False,
+    )
     with torch.inference_mode():
         obs = env.reset()
         while done_total < num_episodes:
             if steps >= max_steps:
-                raise RuntimeError(f"{done_total}/{num_episodes} episodes ended after {steps} steps; "
-                                   f"max_episode_length is {env.max_episode_length}")
+                raise RuntimeError(
+                    f"{done_total}/{num_episodes} episodes ended after {steps} steps; "
+                    f"max_episode_length is {env.max_episode_length}"
+                )
             actions = policy(obs)
             obs, rewards, dones, extras = env.step(actions)
             steps += 1
@@ -144,14 +155,18 @@ def format_table(result: dict) -> str:
     rows = [("episodes", f"{result['episodes']}")]
     for key in sorted(k[: -len("_rate")] for k in result if k.endswith("_rate")):
         lo, hi = result[f"{key}_ci"]
-        rows.append((f"{key} success rate", f"{100 * result[f'{key}_rate']:6.2f} %   "
-                                            f"[95 % CI {100 * lo:6.2f} – {100 * hi:6.2f} %]"))
+        rows.append(
+            (
+                f"{key} success rate",
+                f"{100 * result[f'{key}_rate']:6.2f} %   [95 % CI {100 * lo:6.2f} – {100 * hi:6.2f} %]",
+            )
+        )
     rows.append(("mean episode return", f"{result['mean_return']:.3f} ± {result['std_return']:.3f} (std)"))
     for key in sorted(k for k in result if k.startswith("mean_return_")):
-        rows.append((f"  of it {key[len('mean_return_'):]}", f"{result[key]:.3f}"))
+        rows.append((f"  of it {key[len('mean_return_') :]}", f"{result[key]:.3f}"))
     for key in sorted(k for k in result if k.startswith("mean_time_to_")):
         value = result[key]
-        label = key[len("mean_"): -len("_s")].replace("_", " ")
+        label = key[len("mean_") : -len("_s")].replace("_", " ")
         rows.append((f"mean {label}", "n/a (no successes)" if value is None else f"{value:.3f} s (successful eps.)"))
     rows.append(("terminated early", f"{result['terminated']}"))
     if result.get("episodes_per_s"):

@@ -1,4 +1,5 @@
 """Export the actor of a trained rsl-rl runner to deployable files (TorchScript, ONNX; more formats plug in here)."""
+
 from __future__ import annotations
 
 import os

@@ -1,4 +1,5 @@
 """Offscreen MP4 of a policy roll-out: warp qpos -> host MjData -> mujoco.Renderer, several worlds tiled."""
+
 from __future__ import annotations
 
 import math
@@ -41,8 +42,10 @@ def select_gl_backend() -> str:
             if os.environ.get("PYOPENGL_PLATFORM", backend) != backend:
                 del os.environ["PYOPENGL_PLATFORM"]
             return backend
-    raise RuntimeError(f"no headless OpenGL backend works (tried MUJOCO_GL={', '.join(GL_BACKENDS)}): install "
-                       "libegl1 (EGL) or libosmesa6 (OSMesa)")
+    raise RuntimeError(
+        f"no headless OpenGL backend works (tried MUJOCO_GL={', '.join(GL_BACKENDS)}): install "
+        "libegl1 (EGL) or libosmesa6 (OSMesa)"
+    )
 
 
 def tile(frames: list[np.ndarray]) -> np.ndarray:
@@ -53,7 +56,7 @@ def tile(frames: list[np.ndarray]) -> np.ndarray:
     grid = np.zeros((rows * h, cols * w, c), dtype=frames[0].dtype)
     for k, frame in enumerate(frames):
         r, q = divmod(k, cols)
-        grid[r * h:(r + 1) * h, q * w:(q + 1) * w] = frame
+        grid[r * h : (r + 1) * h, q * w : (q + 1) * w] = frame
     return grid
 
 
@@ -78,8 +81,10 @@ class WorldRenderer:
         except Exception as err:  # GL context / framebuffer failures come as several exception types
             backend = os.environ.get("MUJOCO_GL", "")
             why = " ".join(str(err).split())
-            raise RuntimeError(f"cannot render offscreen with MUJOCO_GL={backend!r} ({why}); try "
-                               f"MUJOCO_GL=egl or osmesa, or a size within the model's offwidth/offheight") from None
+            raise RuntimeError(
+                f"cannot render offscreen with MUJOCO_GL={backend!r} ({why}); try "
+                f"MUJOCO_GL=egl or osmesa, or a size within the model's offwidth/offheight"
+            ) from None
 
     def render(self, qpos: torch.Tensor) -> np.ndarray:
         """One tiled RGB frame (uint8) of the worlds' joint positions qpos [num_worlds, nq] (warp sim view)."""
@@ -97,8 +102,9 @@ class WorldRenderer:
         self.renderer.close()
 
 
-def make_renderer(env, env_ids=(0,), camera: str | None = None, width: int | None = None,
-                  height: int | None = None) -> WorldRenderer:
+def make_renderer(
+    env, env_ids=(0,), camera: str | None = None, width: int | None = None, height: int | None = None
+) -> WorldRenderer:
     """A WorldRenderer for env_ids; camera and size default to env.cfg.viewer (build one early to check them)."""
     viewer = getattr(env.cfg, "viewer", None)
     camera = camera or getattr(viewer, "camera", "overview")
@@ -106,8 +112,17 @@ def make_renderer(env, env_ids=(0,), camera: str | None = None, width: int | Non
     return WorldRenderer(env, env_ids, camera, width, height)
 
 
-def record_video(env, policy, path: str, env_ids=(0,), num_steps: int | None = None, camera: str | None = None,
-                 width: int | None = None, height: int | None = None, progress: bool = True) -> dict:
+def record_video(
+    env,
+    policy,
+    path: str,
+    env_ids=(0,),
+    num_steps: int | None = None,
+    camera: str | None = None,
+    width: int | None = None,
+    height: int | None = None,
+    progress: bool = True,
+) -> dict:
     """Reset env, run policy for num_steps decisions (default one episode) and write one frame per decision of the
     worlds env_ids (tiled) to the MP4 path at 1/env.dt fps; camera/size default to env.cfg.viewer."""
     import imageio.v2 as imageio
@@ -120,8 +135,16 @@ def record_video(env, policy, path: str, env_ids=(0,), num_steps: int | None = N
     camera = renderer.camera
     stem, ext = os.path.splitext(path)
     partial = f"{stem}.partial{ext}"  # written whole, then moved over path: no half-written video on failure
-    writer = imageio.get_writer(partial, format="FFMPEG", mode="I", fps=fps, codec="libx264", quality=7,
-                                macro_block_size=16, ffmpeg_log_level="error")
+    writer = imageio.get_writer(
+        partial,
+        format="FFMPEG",
+        mode="I",
+        fps=fps,
+        codec="libx264",
+        quality=7,
+        macro_block_size=16,
+        ffmpeg_log_level="error",
+    )
     recurrent = bool(getattr(policy, "is_recurrent", False))
     try:
         with torch.inference_mode():

@@ -2,6 +2,7 @@
 
 Every timing excludes a warm-up and reports the median of repeats between device syncs.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -70,8 +71,11 @@ def measure_env_step(env, steps: int, repeats: int) -> dict:
     the env records its step) and eagerly."""
     n = env.num_envs
     t = _time_steps(env, steps, repeats)
-    out = {"env_steps_per_s": n * steps / t, "env_step_ms": 1e3 * t / steps,
-           "step_graph_launches": env._step_graph.num_launches if env._step_graph is not None else 0}
+    out = {
+        "env_steps_per_s": n * steps / t,
+        "env_step_ms": 1e3 * t / steps,
+        "step_graph_launches": env._step_graph.num_launches if env._step_graph is not None else 0,
+    }
     with eager_steps(env):
         t = _time_steps(env, steps, repeats)
     out.update(env_steps_per_s_eager=n * steps / t, env_step_ms_eager=1e3 * t / steps)
@@ -96,6 +100,7 @@ def measure_graph_agreement(build_env, steps: int, seed: int = 0) -> dict:
     build_env(capture: bool) makes a fresh env. The eager-eager spread is the simulator's own (mujoco_warp orders
     contacts by atomics), the yardstick for the eager-recorded difference. Reports max |obs| / |reward| differences
     over the first 10 steps and over all `steps`, and how many done flags differ."""
+
     def rollout(capture: bool):
         torch.manual_seed(seed)
         env = build_env(capture)
@@ -126,8 +131,12 @@ def measure_graph_agreement(build_env, steps: int, seed: int = 0) -> dict:
             f"{prefix}_obs_max_diff_per_step": [float(v) for v in (x[0] - y[0]).abs().flatten(1).max(dim=1).values],
         }
 
-    return {"steps": steps, "recorded": graph[3], **diff(eager, again, "eager_vs_eager"),
-            **diff(eager, graph, "eager_vs_graph")}
+    return {
+        "steps": steps,
+        "recorded": graph[3],
+        **diff(eager, again, "eager_vs_eager"),
+        **diff(eager, graph, "eager_vs_graph"),
+    }
 
 
 @contextlib.contextmanager

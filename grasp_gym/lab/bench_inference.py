@@ -1,4 +1,5 @@
 """Inference timing of scripts/benchmark.py: the spiking network's forward and the ANN baseline's, synced."""
+
 from __future__ import annotations
 
 import statistics
@@ -29,8 +30,13 @@ def median_forward_ms(fn, x: torch.Tensor, repeats: int = 100, warmup: int = 20)
     return statistics.median(times)
 
 
-def benchmark_forward(model_or_kwargs: nn.Module | dict | None = None, batch: int = 8192,
-                      device: str | torch.device = "cuda", repeats: int = 100, warmup: int = 20) -> float:
+def benchmark_forward(
+    model_or_kwargs: nn.Module | dict | None = None,
+    batch: int = 8192,
+    device: str | torch.device = "cuda",
+    repeats: int = 100,
+    warmup: int = 20,
+) -> float:
     """Median ms per inference forward of the network (normalizer + SNN/MLP).
 
     model_or_kwargs: an MLPModel/SpikingModel, a SpikingNetwork, or a dict of SpikingNetwork kwargs (defaults

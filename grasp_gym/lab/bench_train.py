@@ -1,5 +1,6 @@
 """PPO measurements of scripts/benchmark.py: the whole training loop and the update alone (rsl-rl's PPO and
 GraphedPPO, with the recorded-vs-eager check of GraphedPPO)."""
+
 from __future__ import annotations
 
 import copy
@@ -55,6 +56,7 @@ def measure_update(env, task: str, device: str, repeats: int = 5) -> dict:
     """PPO's update alone (5 epochs x mini-batches over one rollout), median wall ms: rsl-rl's PPO (with the GPU's
     kernel time of one update, torch profiler, CUDA only), rsl-rl's PPO with half as many (twice as large)
     mini-batches, and GraphedPPO (with its recorded-vs-eager check)."""
+
     def rsl_rl_ppo(cfg):
         cfg.algorithm.class_name = "PPO"
 
@@ -66,8 +68,11 @@ def measure_update(env, task: str, device: str, repeats: int = 5) -> dict:
         cfg.algorithm.class_name = "grasp_gym.algorithms.graphed_ppo:GraphedPPO"
 
     out = {}
-    variants = (("update_ms", rsl_rl_ppo), ("update_ms_half_mini_batches", halve_mini_batches),
-                ("update_ms_graphed", graphed))
+    variants = (
+        ("update_ms", rsl_rl_ppo),
+        ("update_ms_half_mini_batches", halve_mini_batches),
+        ("update_ms_graphed", graphed),
+    )
     for key, edit in variants:
         runner, _ = _make_runner(env, task, device, None, edit)
         runner.learn(num_learning_iterations=3)  # compile, warm up, and leave one rollout in the storage
@@ -86,8 +91,11 @@ def measure_update(env, task: str, device: str, repeats: int = 5) -> dict:
                 runner.alg.update()
                 sync(device)
             # kernels only, as the profiler's own total: CPU-side op rows repeat their kernels' time
-            kernels = [e for e in prof.key_averages()
-                       if e.device_type == torch.autograd.DeviceType.CUDA and not e.is_user_annotation]
+            kernels = [
+                e
+                for e in prof.key_averages()
+                if e.device_type == torch.autograd.DeviceType.CUDA and not e.is_user_annotation
+            ]
             out["update_gpu_ms"] = sum(e.self_device_time_total for e in kernels) / 1e3
         if edit is graphed:
             out["graphed_vs_eager"] = _graphed_vs_eager(runner.alg)
@@ -109,11 +117,14 @@ def _graphed_vs_eager(alg) -> dict:
         runs.append((losses, before, _flat_parameters(alg)))
     alg.cuda_graph = recorded
     (graph_losses, _, graph_params), (eager_losses, before, eager_params) = runs
-    return {"recorded": recorded,
-            "max_param_diff": float((graph_params - eager_params).abs().max()),
-            "max_param_change": float((eager_params - before).abs().max()),
-            "max_loss_rel_diff": max(abs(graph_losses[k] - eager_losses[k]) / max(abs(eager_losses[k]), 1e-12)
-                                     for k in eager_losses)}
+    return {
+        "recorded": recorded,
+        "max_param_diff": float((graph_params - eager_params).abs().max()),
+        "max_param_change": float((eager_params - before).abs().max()),
+        "max_loss_rel_diff": max(
+            abs(graph_losses[k] - eager_losses[k]) / max(abs(eager_losses[k]), 1e-12) for k in eager_losses
+        ),
+    }
 
 
 def _flat_parameters(alg) -> torch.Tensor:

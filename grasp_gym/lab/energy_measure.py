@@ -1,4 +1,5 @@
 """Activity rates of trained SNN and ANN policies on rollouts, turned into the energy tables of grasp_gym.energy."""
+
 from __future__ import annotations
 
 import os
@@ -56,19 +57,42 @@ def rollout_rates(env, actor, steps: int) -> dict:
     return probe.rates()
 
 
-def energy_rows(snn_rates: dict, ann_rates: dict, sizes: tuple, t_snn: int, batch: int, decisions: int,
-                alpha_m: float, alpha_a: float):
+def energy_rows(
+    snn_rates: dict,
+    ann_rates: dict,
+    sizes: tuple,
+    t_snn: int,
+    batch: int,
+    decisions: int,
+    alpha_m: float,
+    alpha_a: float,
+):
     """Paper-convention rows and SOP-convention rows for measured rates."""
     n0, n1, n2 = sizes
     common = dict(B=batch, T=decisions, N0=n0, N1=n1, N2=n2, alpha_m=alpha_m, alpha_a=alpha_a)
-    paper = [E.snn_energy(E.EnergyInputs("SNN", snn_rates["r"], snn_rates["r_mem"], label="ours", **common)),
-             E.ann_energy(E.EnergyInputs("ANN", ann_rates["r_in"], ann_rates["r_out"], label="ours", **common))]
+    paper = [
+        E.snn_energy(E.EnergyInputs("SNN", snn_rates["r"], snn_rates["r_mem"], label="ours", **common)),
+        E.ann_energy(E.EnergyInputs("ANN", ann_rates["r_in"], ann_rates["r_out"], label="ours", **common)),
+    ]
     dims = dict(B=batch, T=decisions, alpha_m=alpha_m, alpha_a=alpha_a)
-    sop = [E.sop_snn_energy(t_snn, sizes, (snn_rates["r_step"],), encoding="direct",
-                            label=f"direct, measured rate/step={snn_rates['r_step']:.3f}", **dims),
-           E.sop_ann_energy(sizes, label="dense", **dims),
-           E.sop_ann_energy(sizes, (ann_rates["r_in"], ann_rates["r_out"]), sparsity_aware=True,
-                            label="sparsity-aware, measured rates", **dims)]
+    sop = [
+        E.sop_snn_energy(
+            t_snn,
+            sizes,
+            (snn_rates["r_step"],),
+            encoding="direct",
+            label=f"direct, measured rate/step={snn_rates['r_step']:.3f}",
+            **dims,
+        ),
+        E.sop_ann_energy(sizes, label="dense", **dims),
+        E.sop_ann_energy(
+            sizes,
+            (ann_rates["r_in"], ann_rates["r_out"]),
+            sparsity_aware=True,
+            label="sparsity-aware, measured rates",
+            **dims,
+        ),
+    ]
     return paper, sop
 
 
@@ -95,17 +119,37 @@ def measure_trained_pair(args) -> tuple[dict, str]:
     del snn_env
     ann_env, ann, ann_path = _load_policy(ann_task, args.ann_load_run, -1, num_envs, device, False)
     ann_rates = rollout_rates(ann_env, ann, args.steps)
-    paper, sop = energy_rows(snn_rates, ann_rates, sizes, snn.mlp.timesteps, args.batch, decisions,
-                             args.alpha_m, args.alpha_a)
-    md = "\n".join([
-        f"Measured on {args.steps} decisions x {num_envs} envs ({device}); SNN `{_shown(snn_path)}`, "
-        f"ANN `{_shown(ann_path)}`.",
-        f"Rates: SNN r = {snn_rates['r']:.3f} (fired at least once per decision), r per SNN step = "
-        f"{snn_rates['r_step']:.3f}, r_mem = {snn_rates['r_mem']:.3f}; ANN r_in = {ann_rates['r_in']:.3f}, "
-        f"r_out = {ann_rates['r_out']:.3f}. B = {args.batch}, T = {decisions} decisions, T_snn = {snn.mlp.timesteps}.",
-        "", "### Paper convention", "", E.energy_table_markdown(paper), "",
-        "### Synaptic-operation (SOP) convention", "", E.energy_table_markdown(sop), ""])
-    out = {"snn_checkpoint": _shown(snn_path), "ann_checkpoint": _shown(ann_path), "device": device,
-           "num_envs": num_envs, "steps": args.steps, "snn_rates": snn_rates, "ann_rates": ann_rates,
-           "paper": E.energy_table_dict(paper), "sop": E.energy_table_dict(sop)}
+    paper, sop = energy_rows(
+        snn_rates, ann_rates, sizes, snn.mlp.timesteps, args.batch, decisions, args.alpha_m, args.alpha_a
+    )
+    md = "\n".join(
+        [
+            f"Measured on {args.steps} decisions x {num_envs} envs ({device}); SNN `{_shown(snn_path)}`, "
+            f"ANN `{_shown(ann_path)}`.",
+            f"Rates: SNN r = {snn_rates['r']:.3f} (fired at least once per decision), r per SNN step = "
+            f"{snn_rates['r_step']:.3f}, r_mem = {snn_rates['r_mem']:.3f}; ANN r_in = {ann_rates['r_in']:.3f}, "
+            f"r_out = {ann_rates['r_out']:.3f}. B = {args.batch}, T = {decisions} decisions, "
+            f"T_snn = {snn.mlp.timesteps}.",
+            "",
+            "### Paper convention",
+            "",
+            E.energy_table_markdown(paper),
+            "",
+            "### Synaptic-operation (SOP) convention",
+            "",
+            E.energy_table_markdown(sop),
+            "",
+        ]
+    )
+    out = {
+        "snn_checkpoint": _shown(snn_path),
+        "ann_checkpoint": _shown(ann_path),
+        "device": device,
+        "num_envs": num_envs,
+        "steps": args.steps,
+        "snn_rates": snn_rates,
+        "ann_rates": ann_rates,
+        "paper": E.energy_table_dict(paper),
+        "sop": E.energy_table_dict(sop),
+    }
     return out, md

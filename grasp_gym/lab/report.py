@@ -1,4 +1,5 @@
 """The experiment report: curves as PNGs and a results folder's README.md, drawn only from files under its runs/."""
+
 from __future__ import annotations
 
 import json
@@ -56,8 +57,15 @@ def eval_curve_rows(path: str, rows: list) -> list | None:
     for pt in points:
         row = by_iteration.get(int(pt["iteration"]))
         if row is not None:
-            out.append({"iteration": int(pt["iteration"]), "env_steps": row["env_steps"], "wall_s": row["wall_s"],
-                        "Eval/grasp": pt.get("grasp_rate"), "Eval/lift": pt.get("lift_rate")})
+            out.append(
+                {
+                    "iteration": int(pt["iteration"]),
+                    "env_steps": row["env_steps"],
+                    "wall_s": row["wall_s"],
+                    "Eval/grasp": pt.get("grasp_rate"),
+                    "Eval/lift": pt.get("lift_rate"),
+                }
+            )
     return out
 
 
@@ -72,8 +80,9 @@ def _curve(runs: list, key: str, source: str = "rows"):
     return steps, np.nanmean(values, axis=0), np.nanstd(values, axis=0)
 
 
-def plot_curves(runs: dict, key: str, ylabel: str, path: str, scale: float = 1.0, source: str = "rows",
-                limits: tuple | None = None) -> None:
+def plot_curves(
+    runs: dict, key: str, ylabel: str, path: str, scale: float = 1.0, source: str = "rows", limits: tuple | None = None
+) -> None:
     """One line per task (mean over seeds) with a ±std band (clipped to limits, e.g. 0-100 %), against env steps."""
     import matplotlib
 
@@ -140,17 +149,22 @@ def _fmt_time(row) -> str:
 
 def readme_text(runs: dict, energy_md: str | None = None, notes_md: str | None = None) -> str:
     """<folder>/README.md: paper vs ours, time to thresholds, provenance of every number (notes.md, if any, first)."""
-    lines = ["# Results: the paper's 2×2 experiment on our stack", "",
-             "Every number here is read from the experiment's runs (written by `scripts/experiment.py run`; each "
-             "run's `train_cfg.yaml`, `env_cfg.yaml` and `meta.json` hold its settings) and listed per run in "
-             "`summary.csv` / `summary.json` beside this page; redraw it with `python scripts/experiment.py report "
-             "--runs <experiment folder> --out <this folder>`.", ""]
+    lines = [
+        "# Results: the paper's 2×2 experiment on our stack",
+        "",
+        "Every number here is read from the experiment's runs (written by `scripts/experiment.py run`; each "
+        "run's `train_cfg.yaml`, `env_cfg.yaml` and `meta.json` hold its settings) and listed per run in "
+        "`summary.csv` / `summary.json` beside this page; redraw it with `python scripts/experiment.py report "
+        "--runs <experiment folder> --out <this folder>`.",
+        "",
+    ]
     if notes_md:
         lines += [notes_md.strip(), ""]
     lines += [
-             "| config | paper | ours: mean ± std over seeds | ours per seed: grasp success (95 % CI) | "
-             "lift success | episodes | seeds | env steps | training wall-clock | card |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+        "| config | paper | ours: mean ± std over seeds | ours per seed: grasp success (95 % CI) | "
+        "lift success | episodes | seeds | env steps | training wall-clock | card |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for task in [t for t in PAPER_SUCCESS if t in runs] + sorted(set(runs) - set(PAPER_SUCCESS)):
         task_runs = runs[task]
         evals = [r["eval"] for r in task_runs if r["eval"]]
@@ -168,21 +182,29 @@ def readme_text(runs: dict, energy_md: str | None = None, notes_md: str | None =
         cards = ", ".join(sorted({r["meta"].get("card", "?") for r in task_runs}))
         walls = ", ".join(f"{r['rows'][-1]['wall_s'] / 60:.1f} min" for r in task_runs)
         seeds = ", ".join(str(r["meta"].get("seed", "?")) for r in task_runs)
-        lines.append(f"| {LABELS.get(task, task)} | {PAPER_SUCCESS.get(task, '—')} | {spread} | {rates} | {lifts} | "
-                     f"{episodes} | {seeds} | {steps} | {walls} | {cards} |")
+        lines.append(
+            f"| {LABELS.get(task, task)} | {PAPER_SUCCESS.get(task, '—')} | {spread} | {rates} | {lifts} | "
+            f"{episodes} | {seeds} | {steps} | {walls} | {cards} |"
+        )
     missing = [LABELS[t] for t in PAPER_SUCCESS if t not in runs]
     if missing:
         lines += ["", f"Not run yet: {', '.join(missing)}."]
-    lines += ["", "Grasp success: the fraction of evaluation episodes (deterministic policy, randomized cube poses) "
-              "in which both pads held the cube, squeezing, for 10 consecutive decisions; lift: the same while the "
-              "cube was ≥ 4 cm above its rest height (docs/rewards.md).", "",
-              "## Wall-clock time to reach a grasp success rate", "",
-              "Where a run has `eval_curve.json` (`play.py --curve`: every saved checkpoint evaluated with the "
-              "deterministic policy): the first checkpoint at or above the rate. Otherwise training-time success "
-              "(stochastic policy, mean of the last 5 iterations), marked *(train)*. Wall-clock: collection + update "
-              "as logged by rsl-rl, up to that iteration.", "",
-              "| run | " + " | ".join(f"{int(100 * t)} %" for t in THRESHOLDS) + " | concurrent runs |",
-              "|---|" + "---|" * (len(THRESHOLDS) + 1)]
+    lines += [
+        "",
+        "Grasp success: the fraction of evaluation episodes (deterministic policy, randomized cube poses) "
+        "in which both pads held the cube, squeezing, for 10 consecutive decisions; lift: the same while the "
+        "cube was ≥ 4 cm above its rest height (docs/rewards.md).",
+        "",
+        "## Wall-clock time to reach a grasp success rate",
+        "",
+        "Where a run has `eval_curve.json` (`play.py --curve`: every saved checkpoint evaluated with the "
+        "deterministic policy): the first checkpoint at or above the rate. Otherwise training-time success "
+        "(stochastic policy, mean of the last 5 iterations), marked *(train)*. Wall-clock: collection + update "
+        "as logged by rsl-rl, up to that iteration.",
+        "",
+        "| run | " + " | ".join(f"{int(100 * t)} %" for t in THRESHOLDS) + " | concurrent runs |",
+        "|---|" + "---|" * (len(THRESHOLDS) + 1),
+    ]
     for _, task_runs in sorted(runs.items()):
         for run in task_runs:
             if run.get("curve"):
@@ -192,8 +214,15 @@ def readme_text(runs: dict, energy_md: str | None = None, notes_md: str | None =
                 cells = [_fmt_time(first_reaching(run["rows"], "Success/grasp", t)) for t in THRESHOLDS]
                 name = f"{run['name']} *(train)*"
             lines.append(f"| {name} | " + " | ".join(cells) + f" | {run['meta'].get('concurrent_runs', 1)} |")
-    lines += ["", "![success](success_vs_steps.png)", "", "![return](return_vs_steps.png)", "",
-              "![components](reward_components.png)", ""]
+    lines += [
+        "",
+        "![success](success_vs_steps.png)",
+        "",
+        "![return](return_vs_steps.png)",
+        "",
+        "![components](reward_components.png)",
+        "",
+    ]
     if energy_md:
         lines += ["## Energy of our trained policies", "", energy_md.strip(), ""]
     return "\n".join(lines)
@@ -213,12 +242,22 @@ def summary_rows(runs: dict) -> list:
         for run in task_runs:
             meta, last, ev = run["meta"], run["rows"][-1], run["eval"] or {}
             low, high = ev.get("grasp_ci") or (None, None)
-            row = {"task": task, "label": LABELS.get(task, task), "seed": meta.get("seed"), "card": meta.get("card"),
-                   "concurrent_runs": meta.get("concurrent_runs", 1), "iterations": int(last["iteration"]) + 1,
-                   "env_steps": int(last["env_steps"]), "train_wall_s": last["wall_s"],
-                   "episodes": ev.get("episodes"), "grasp_rate": ev.get("grasp_rate"), "grasp_ci_low": low,
-                   "grasp_ci_high": high, "lift_rate": ev.get("lift_rate"),
-                   "first_source": "eval" if run.get("curve") else "train"}
+            row = {
+                "task": task,
+                "label": LABELS.get(task, task),
+                "seed": meta.get("seed"),
+                "card": meta.get("card"),
+                "concurrent_runs": meta.get("concurrent_runs", 1),
+                "iterations": int(last["iteration"]) + 1,
+                "env_steps": int(last["env_steps"]),
+                "train_wall_s": last["wall_s"],
+                "episodes": ev.get("episodes"),
+                "grasp_rate": ev.get("grasp_rate"),
+                "grasp_ci_low": low,
+                "grasp_ci_high": high,
+                "lift_rate": ev.get("lift_rate"),
+                "first_source": "eval" if run.get("curve") else "train",
+            }
             for threshold in (0.5, 0.9):
                 hit = _first(run, threshold)
                 row[f"first_{int(100 * threshold)}_iteration"] = None if hit is None else int(hit["iteration"])
@@ -250,11 +289,19 @@ def write_report(results_dir: str, runs_dir: str | None = None) -> str:
     os.makedirs(results_dir, exist_ok=True)
     success_png = os.path.join(results_dir, "success_vs_steps.png")
     if all(run.get("curve") for task_runs in runs.values() for run in task_runs):
-        plot_curves(runs, "Eval/grasp", "grasp success (evaluation of checkpoints, %)", success_png, scale=100.0,
-                    source="curve", limits=(0.0, 100.0))
+        plot_curves(
+            runs,
+            "Eval/grasp",
+            "grasp success (evaluation of checkpoints, %)",
+            success_png,
+            scale=100.0,
+            source="curve",
+            limits=(0.0, 100.0),
+        )
     else:
-        plot_curves(runs, "Success/grasp", "grasp success (training episodes, %)", success_png, scale=100.0,
-                    limits=(0.0, 100.0))
+        plot_curves(
+            runs, "Success/grasp", "grasp success (training episodes, %)", success_png, scale=100.0, limits=(0.0, 100.0)
+        )
     plot_curves(runs, "Train/mean_reward", "mean episode return", os.path.join(results_dir, "return_vs_steps.png"))
     snn = runs.get("franka_grasp_snn") or next(iter(runs.values()))
     plot_components(snn[0], os.path.join(results_dir, "reward_components.png"))

@@ -1,4 +1,5 @@
 """Read a run's TensorBoard scalars (written by rsl-rl's logger) into per-iteration rows and CSV."""
+
 from __future__ import annotations
 
 import csv
@@ -7,10 +8,24 @@ import os
 
 # the columns an experiment keeps, in order; missing tags become empty cells
 COLUMNS = [
-    "Success/grasp", "Success/lift", "Success/grasped_now", "Train/mean_reward", "Train/mean_episode_length",
-    "Episode/rew_prox_align", "Episode/rew_grip_geom", "Episode/rew_task", "Episode/rew_pose",
-    "Episode/rew_pose_penalty", "Episode/rew_lift", "Curriculum/stage", "Curriculum/dead_zone_fraction",
-    "Geometry/d_mid", "Perf/collection_time", "Perf/learning_time", "Perf/total_fps", "Policy/mean_std",
+    "Success/grasp",
+    "Success/lift",
+    "Success/grasped_now",
+    "Train/mean_reward",
+    "Train/mean_episode_length",
+    "Episode/rew_prox_align",
+    "Episode/rew_grip_geom",
+    "Episode/rew_task",
+    "Episode/rew_pose",
+    "Episode/rew_pose_penalty",
+    "Episode/rew_lift",
+    "Curriculum/stage",
+    "Curriculum/dead_zone_fraction",
+    "Geometry/d_mid",
+    "Perf/collection_time",
+    "Perf/learning_time",
+    "Perf/total_fps",
+    "Policy/mean_std",
 ]
 
 

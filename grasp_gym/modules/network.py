@@ -137,4 +137,3 @@ class SpikingNetwork(nn.Module):
         state = self.__dict__.copy()
         state["_compiled"] = None
         return state
-

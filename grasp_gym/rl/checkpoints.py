@@ -3,6 +3,7 @@
 A checkpoint ``model_<N>.pt`` holds the state after PPO iteration N (iterations count from 0, so N + 1 updates);
 its "iter" entry is N. A run resumed from it continues at iteration N + 1 (GraspGymRunner.load).
 """
+
 from __future__ import annotations
 
 import os
@@ -70,8 +71,11 @@ def _last_saved(run_dir: str) -> float:
 def latest_run(root: str) -> str:
     """The run folder of root whose last checkpoint was written most recently (not the last name in sort order:
     a hand-named folder must not beat newer dated runs)."""
-    runs = [os.path.join(root, d) for d in os.listdir(root) if os.path.isdir(os.path.join(root, d))] \
-        if os.path.isdir(root) else []
+    runs = (
+        [os.path.join(root, d) for d in os.listdir(root) if os.path.isdir(os.path.join(root, d))]
+        if os.path.isdir(root)
+        else []
+    )
     if not runs:
         raise FileNotFoundError(f"no runs in {root}")
     with_models = [d for d in runs if model_iterations(d)]  # a run that crashed before its first save has none
@@ -90,17 +94,18 @@ def find_checkpoint(root: str, load_run: int | str = -1, checkpoint: int = -1) -
     else:
         name = str(load_run)
         under_root = os.path.join(root, name)
-        run_dir = name if os.path.isabs(name) or (not os.path.isdir(under_root) and os.path.isdir(name)) \
-            else under_root
+        run_dir = name if os.path.isabs(name) or (not os.path.isdir(under_root) and os.path.isdir(name)) else under_root
         if not os.path.isdir(run_dir):
             available = sorted(os.listdir(root)) if os.path.isdir(root) else []
-            raise FileNotFoundError(f"run {load_run!r} not found: no folder {run_dir} "
-                                    f"(runs in {root}: {', '.join(available) or 'none'})")
+            raise FileNotFoundError(
+                f"run {load_run!r} not found: no folder {run_dir} (runs in {root}: {', '.join(available) or 'none'})"
+            )
     models = model_iterations(run_dir)
     if not models:
         raise FileNotFoundError(f"no model_*.pt in {run_dir} (--checkpoint_path FILE loads a file of any name)")
     it = max(models) if int(checkpoint) == -1 else int(checkpoint)
     if it not in models:
-        raise FileNotFoundError(f"no model_{it}.pt in {run_dir} (saved iterations: "
-                                f"{', '.join(map(str, sorted(models)))})")
+        raise FileNotFoundError(
+            f"no model_{it}.pt in {run_dir} (saved iterations: {', '.join(map(str, sorted(models)))})"
+        )
     return os.path.join(run_dir, models[it])

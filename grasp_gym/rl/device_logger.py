@@ -5,6 +5,7 @@ returns of finished episodes to a 100-long deque: two host-device syncs per step
 the next step while the GPU works. Here the last 100 finished returns and lengths live in a device ring buffer
 written with a scatter (no sync); the deques rsl-rl's log() averages are filled from it once per iteration.
 """
+
 from __future__ import annotations
 
 import git

@@ -1,4 +1,5 @@
 """torchrun integration: rank -> device and seed, rank-0-only logging; rsl-rl does the NCCL all-reduce itself."""
+
 from __future__ import annotations
 
 import os
@@ -30,16 +31,20 @@ def read_torchrun_env(environ=None) -> DistributedInfo:
     """WORLD_SIZE / RANK / LOCAL_RANK as torchrun sets them, validated."""
     environ = os.environ if environ is None else environ
     if "WORLD_SIZE" not in environ:
-        raise ValueError("--distributed needs torchrun (WORLD_SIZE is not set): "
-                         "torchrun --nproc_per_node=N scripts/train.py --task=... --distributed")
+        raise ValueError(
+            "--distributed needs torchrun (WORLD_SIZE is not set): "
+            "torchrun --nproc_per_node=N scripts/train.py --task=... --distributed"
+        )
     try:
-        info = DistributedInfo(int(environ["WORLD_SIZE"]), int(environ.get("RANK", 0)),
-                               int(environ.get("LOCAL_RANK", 0)))
+        info = DistributedInfo(
+            int(environ["WORLD_SIZE"]), int(environ.get("RANK", 0)), int(environ.get("LOCAL_RANK", 0))
+        )
     except ValueError:
         raise ValueError("WORLD_SIZE, RANK and LOCAL_RANK must be integers") from None
     if info.world_size < 1 or not 0 <= info.rank < info.world_size or not 0 <= info.local_rank < info.world_size:
-        raise ValueError(f"inconsistent torchrun ranks: WORLD_SIZE={info.world_size} RANK={info.rank} "
-                         f"LOCAL_RANK={info.local_rank}")
+        raise ValueError(
+            f"inconsistent torchrun ranks: WORLD_SIZE={info.world_size} RANK={info.rank} LOCAL_RANK={info.local_rank}"
+        )
     return info
 
 

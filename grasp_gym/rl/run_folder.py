@@ -1,4 +1,5 @@
 """A training run's folder: a new timestamped name, and the configs written into it before training starts."""
+
 from __future__ import annotations
 
 import json

@@ -1,5 +1,6 @@
 """GraspGymRunner: rsl-rl-lib 5's OnPolicyRunner that loads checkpoints safely, checkpoints the env's own state
 (curriculum counters), keeps its per-step episode bookkeeping on the device and saves on Ctrl-C."""
+
 from __future__ import annotations
 
 import os

@@ -1,4 +1,5 @@
 """The rsl-rl-lib 5 OnPolicyRunner dict of a train config (the runner section flattened, one sub-dict per model)."""
+
 from __future__ import annotations
 
 from rsl_rl.utils import resolve_callable
@@ -8,8 +9,18 @@ from grasp_gym.config.fields import class_to_dict
 
 # Top-level keys of the rsl-rl-lib 5 OnPolicyRunner dict (the runner section is flattened into these).
 RUNNER_KEYS = (
-    "num_steps_per_env", "save_interval", "obs_groups", "logger", "check_for_nan", "torch_compile_mode",
-    "experiment_name", "run_name", "resume", "load_run", "checkpoint", "max_iterations",
+    "num_steps_per_env",
+    "save_interval",
+    "obs_groups",
+    "logger",
+    "check_for_nan",
+    "torch_compile_mode",
+    "experiment_name",
+    "run_name",
+    "resume",
+    "load_run",
+    "checkpoint",
+    "max_iterations",
 )
 
 

@@ -6,6 +6,7 @@ capture is not portable), the chain keeps them as separate launches instead. Whi
 graph launches to record_warp() rather than launching them: nothing runs during the recording pass, so the state
 is untouched until the first replay.
 """
+
 from __future__ import annotations
 
 from collections.abc import Callable

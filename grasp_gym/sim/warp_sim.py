@@ -1,4 +1,5 @@
 """WarpSim: one MuJoCo Warp Model/Data for all worlds, zero-copy torch views, captured physics, masked reset."""
+
 from __future__ import annotations
 
 import warnings
@@ -28,13 +29,17 @@ _INTEGRATORS = {
 }
 _SOLVERS = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL_CG}
 # Overflow bits that mean lost contacts or constraints (solver iteration limits are not errors).
-_CAPACITY_BITS = int(
-    mjw.OverflowType.NEFC
-    | mjw.OverflowType.NJMAX_NNZ
-    | mjw.OverflowType.BROADPHASE
-    | mjw.OverflowType.NARROWPHASE
-    | mjw.OverflowType.CCD
-) if hasattr(mjw, "OverflowType") else 0
+_CAPACITY_BITS = (
+    int(
+        mjw.OverflowType.NEFC
+        | mjw.OverflowType.NJMAX_NNZ
+        | mjw.OverflowType.BROADPHASE
+        | mjw.OverflowType.NARROWPHASE
+        | mjw.OverflowType.CCD
+    )
+    if hasattr(mjw, "OverflowType")
+    else 0
+)
 
 
 def load_mj_model(xml_path: str, sim_cfg) -> mujoco.MjModel:

@@ -1,4 +1,5 @@
 """Every test under tests/e2e/ runs scripts in subprocesses or trains for real: marked e2e (-m 'not e2e' skips)."""
+
 import pathlib
 
 import pytest
@@ -22,8 +23,20 @@ def log_dir(tmp_path_factory):
 @pytest.fixture(scope="session")
 def first_run(log_dir):
     """A 2-iteration training run; returns (process, its folder)."""
-    p = run_script("train.py", "--task", TASK, "--num_envs", str(NUM_ENVS), "--max_iterations", "2",
-                   "--run_name", "first", "--set", SHORT, log_dir=log_dir)
+    p = run_script(
+        "train.py",
+        "--task",
+        TASK,
+        "--num_envs",
+        str(NUM_ENVS),
+        "--max_iterations",
+        "2",
+        "--run_name",
+        "first",
+        "--set",
+        SHORT,
+        log_dir=log_dir,
+    )
     assert p.returncode == 0, p.stderr[-3000:]
     (run,) = run_dirs(log_dir)
     return p, run
@@ -39,8 +52,21 @@ def trained(first_run):
 def resumed(log_dir, trained):
     """A 2-iteration run resumed from the latest checkpoint; returns its folder."""
     before = snapshot(trained)
-    p = run_script("train.py", "--task", TASK, "--num_envs", str(NUM_ENVS), "--max_iterations", "2", "--resume",
-                   "--run_name", "resumed", "--set", SHORT, log_dir=log_dir)
+    p = run_script(
+        "train.py",
+        "--task",
+        TASK,
+        "--num_envs",
+        str(NUM_ENVS),
+        "--max_iterations",
+        "2",
+        "--resume",
+        "--run_name",
+        "resumed",
+        "--set",
+        SHORT,
+        log_dir=log_dir,
+    )
     assert p.returncode == 0, p.stderr[-3000:]
     assert snapshot(trained) == before  # the parent run is left as it was
     runs = run_dirs(log_dir)
@@ -51,7 +77,22 @@ def resumed(log_dir, trained):
 @pytest.fixture(scope="session")
 def played(log_dir, resumed):
     """play.py on the latest run with video (2 worlds) and the default exports; returns (process, run folder)."""
-    p = run_script("play.py", "--task", TASK, "--num_envs", str(NUM_ENVS), "--episodes", "16", "--set", SHORT,
-                   "--video", "--video_envs", "2", "--export", "--geometry", log_dir=log_dir)
+    p = run_script(
+        "play.py",
+        "--task",
+        TASK,
+        "--num_envs",
+        str(NUM_ENVS),
+        "--episodes",
+        "16",
+        "--set",
+        SHORT,
+        "--video",
+        "--video_envs",
+        "2",
+        "--export",
+        "--geometry",
+        log_dir=log_dir,
+    )
     assert p.returncode == 0, p.stderr[-3000:]
     return p, resumed

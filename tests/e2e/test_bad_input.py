@@ -1,4 +1,5 @@
 """Bad input to train.py and play.py: one line on stderr, exit 2, nothing created, changed or removed."""
+
 import os
 import re
 from concurrent.futures import ThreadPoolExecutor
@@ -34,8 +35,12 @@ BAD_INPUT = [
     ("train.py", ["--checkpoint_path", "{bad}/corrupt.pt"], r"cannot read \S*corrupt\.pt: not a torch checkpoint"),
     ("play.py", ["--checkpoint_path", "{bad}/corrupt.pt"], r"cannot read \S*corrupt\.pt: not a torch checkpoint"),
     ("train.py", ["--checkpoint_path", "{bad}/no_such.pt"], r"no checkpoint file \S*no_such\.pt"),
-    ("train.py", ["--checkpoint_path", "{bad}/weights.pt"], r"weights\.pt is not an rsl-rl policy checkpoint: it has "
-                                                            r"no actor_state_dict, critic_state_dict"),
+    (
+        "train.py",
+        ["--checkpoint_path", "{bad}/weights.pt"],
+        r"weights\.pt is not an rsl-rl policy checkpoint: it has "
+        r"no actor_state_dict, critic_state_dict",
+    ),
     # an ANN checkpoint for the SNN task: its layers do not fit the spiking models
     ("train.py", ["--checkpoint_path", ANN_CHECKPOINT], r"model_299\.pt does not fit the models of this task \("),
     ("play.py", ["--checkpoint_path", ANN_CHECKPOINT], r"model_299\.pt does not fit the models of this task \("),
@@ -76,8 +81,7 @@ def test_bad_input_fails_with_one_line_and_touches_nothing(bad_runs, case):
 def test_unwritable_log_dir_fails_with_one_line(tmp_path):
     blocker = tmp_path / "not_a_folder"
     blocker.write_text("keep me\n")
-    p = run_script("train.py", "--task", TASK, "--num_envs", "2", "--max_iterations", "1",
-                   log_dir=blocker / "logs")
+    p = run_script("train.py", "--task", TASK, "--num_envs", "2", "--max_iterations", "1", log_dir=blocker / "logs")
     errors = [line for line in p.stderr.splitlines() if "error:" in line]
     assert p.returncode == 2 and len(errors) == 1, p.stderr[-2000:]
     assert re.search(r"cannot create log directory \S*not_a_folder/logs/franka_grasp_snn/", errors[0])

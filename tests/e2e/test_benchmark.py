@@ -2,6 +2,7 @@
 
 It runs every section and writes a valid JSON + Markdown; no timing is asserted.
 """
+
 import datetime
 import json
 import os
@@ -14,11 +15,31 @@ from grasp_gym import GRASP_GYM_ROOT_DIR
 def test_cpu_benchmark_writes_json_and_markdown(tmp_path):
     earlier = tmp_path / f"{datetime.date.today().isoformat()}_cpu.json"  # a page of the same day
     earlier.write_text("{}")
-    cmd = [sys.executable, os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "benchmark.py"), "--device", "cpu",
-           "--num_envs", "4", "--steps", "2", "--repeats", "1", "--train_iterations", "3", "--soak", "16",
-           "--out", str(tmp_path)]
-    run = lambda *extra: subprocess.run(cmd + list(extra), capture_output=True, text=True, timeout=600,  # noqa
-                                        env=dict(os.environ, GRASP_GYM_LOG_DIR=str(tmp_path / "logs")))
+    cmd = [
+        sys.executable,
+        os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "benchmark.py"),
+        "--device",
+        "cpu",
+        "--num_envs",
+        "4",
+        "--steps",
+        "2",
+        "--repeats",
+        "1",
+        "--train_iterations",
+        "3",
+        "--soak",
+        "16",
+        "--out",
+        str(tmp_path),
+    ]
+    run = lambda *extra: subprocess.run(
+        cmd + list(extra),
+        capture_output=True,
+        text=True,
+        timeout=600,  # noqa
+        env=dict(os.environ, GRASP_GYM_LOG_DIR=str(tmp_path / "logs")),
+    )
     p = run()
     assert p.returncode == 2 and f"{earlier} exists: pass --force to replace it" in p.stderr
     assert earlier.read_text() == "{}"  # refused before any measurement
@@ -53,30 +74,60 @@ def test_cpu_benchmark_writes_json_and_markdown(tmp_path):
 
 def test_bad_arguments_exit_with_a_message(tmp_path):
     script = os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "benchmark.py")
-    for argv, message in ((["--num_envs", "0"], "--num_envs must be positive"),
-                          (["--sections", "physics,warp"], "unknown --sections")):
-        p = subprocess.run([sys.executable, script, "--device", "cpu", "--out", str(tmp_path), *argv],
-                           capture_output=True, text=True, timeout=300)
+    for argv, message in (
+        (["--num_envs", "0"], "--num_envs must be positive"),
+        (["--sections", "physics,warp"], "unknown --sections"),
+    ):
+        p = subprocess.run(
+            [sys.executable, script, "--device", "cpu", "--out", str(tmp_path), *argv],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
         assert p.returncode == 2 and message in p.stderr
     assert os.listdir(tmp_path) == []
 
 
 def test_by_default_the_benchmark_writes_under_the_log_root(tmp_path):
     tracked = sorted(os.listdir(os.path.join(GRASP_GYM_ROOT_DIR, "benchmarks")))
-    cmd = [sys.executable, os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "benchmark.py"), "--device", "cpu",
-           "--num_envs", "2", "--steps", "1", "--repeats", "1", "--sections", "physics"]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300,
-                       env=dict(os.environ, GRASP_GYM_LOG_DIR=str(tmp_path)))
+    cmd = [
+        sys.executable,
+        os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "benchmark.py"),
+        "--device",
+        "cpu",
+        "--num_envs",
+        "2",
+        "--steps",
+        "1",
+        "--repeats",
+        "1",
+        "--sections",
+        "physics",
+    ]
+    p = subprocess.run(
+        cmd, capture_output=True, text=True, timeout=300, env=dict(os.environ, GRASP_GYM_LOG_DIR=str(tmp_path))
+    )
     assert p.returncode == 0, p.stderr[-3000:]
-    assert sorted(os.listdir(tmp_path / "benchmarks")) == [f"{datetime.date.today().isoformat()}_cpu.{ext}"
-                                                           for ext in ("json", "md")]
+    assert sorted(os.listdir(tmp_path / "benchmarks")) == [
+        f"{datetime.date.today().isoformat()}_cpu.{ext}" for ext in ("json", "md")
+    ]
     assert sorted(os.listdir(os.path.join(GRASP_GYM_ROOT_DIR, "benchmarks"))) == tracked
 
 
 def test_profile_step_writes_its_summary(tmp_path):
     out = tmp_path / "profile.txt"
-    cmd = [sys.executable, os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "profile_step.py"), "--device", "cpu",
-           "--num_envs", "4", "--steps", "1", "--out", str(out)]
+    cmd = [
+        sys.executable,
+        os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "profile_step.py"),
+        "--device",
+        "cpu",
+        "--num_envs",
+        "4",
+        "--steps",
+        "1",
+        "--out",
+        str(out),
+    ]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr[-3000:]
     first, second = out.read_text().splitlines()[:2]

@@ -1,4 +1,5 @@
 """Checkpoints made elsewhere: an H100 checkpoint plays and resumes on the CPU, a pickled payload never runs."""
+
 import json
 import os
 
@@ -20,13 +21,38 @@ def test_a_gpu_checkpoint_from_elsewhere_plays_and_resumes_on_the_cpu(tmp_path):
     writes under the log root, never into the tracked folder."""
     checkpoint = os.path.join("pretrained", "franka_grasp_snn_seed3", "model_299.pt")
     tracked = snapshot(os.path.join(GRASP_GYM_ROOT_DIR, "pretrained"))
-    p = run_script("play.py", "--task", TASK, "--num_envs", "2", "--episodes", "2", "--set", SHORT,
-                   "--checkpoint_path", checkpoint, "--no_progress", log_dir=tmp_path)
+    p = run_script(
+        "play.py",
+        "--task",
+        TASK,
+        "--num_envs",
+        "2",
+        "--episodes",
+        "2",
+        "--set",
+        SHORT,
+        "--checkpoint_path",
+        checkpoint,
+        "--no_progress",
+        log_dir=tmp_path,
+    )
     assert p.returncode == 0, p.stderr[-3000:]
     with open(tmp_path / "play" / "pretrained_franka_grasp_snn_seed3" / "eval_model_299_2ep.json") as f:
         assert json.load(f)["iteration"] == 299
-    p = run_script("train.py", "--task", TASK, "--num_envs", "4", "--max_iterations", "1", "--set", SHORT,
-                   "--checkpoint_path", checkpoint, log_dir=tmp_path)
+    p = run_script(
+        "train.py",
+        "--task",
+        TASK,
+        "--num_envs",
+        "4",
+        "--max_iterations",
+        "1",
+        "--set",
+        SHORT,
+        "--checkpoint_path",
+        checkpoint,
+        log_dir=tmp_path,
+    )
     assert p.returncode == 0, p.stderr[-3000:]
     (run,) = run_dirs(tmp_path)
     parent = load_ckpt(os.path.join(GRASP_GYM_ROOT_DIR, checkpoint))
@@ -43,8 +69,9 @@ def test_a_pickled_payload_in_a_checkpoint_never_runs(tmp_path):
     evil = tmp_path / "model_7.pt"
     torch.save({"actor_state_dict": _Payload(f"touch {marker}"), "iter": 7}, evil)
     for script in ("play.py", "train.py"):
-        p = run_script(script, "--task", TASK, "--num_envs", "2", "--checkpoint_path", str(evil),
-                       log_dir=tmp_path / "logs")
+        p = run_script(
+            script, "--task", TASK, "--num_envs", "2", "--checkpoint_path", str(evil), log_dir=tmp_path / "logs"
+        )
         errors = [line for line in p.stderr.splitlines() if "error:" in line]
         assert p.returncode == 2 and len(errors) == 1, p.stderr[-2000:]
         assert f"refused {evil}: it holds a pickled object (posix.system)" in errors[0]

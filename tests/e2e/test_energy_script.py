@@ -1,4 +1,5 @@
 """scripts/energy.py: --paper's table, and --task's rates measured on real trained SNN and ANN checkpoints."""
+
 import json
 import os
 import subprocess
@@ -14,23 +15,47 @@ SHORT = "env.episode_length_s=0.2"
 
 def _run(script, *argv, log_dir):
     env = dict(os.environ, GRASP_GYM_LOG_DIR=str(log_dir))
-    return subprocess.run([sys.executable, os.path.join(SCRIPTS, script), *argv], env=env, capture_output=True,
-                          text=True, timeout=600, cwd=GRASP_GYM_ROOT_DIR)
+    return subprocess.run(
+        [sys.executable, os.path.join(SCRIPTS, script), *argv],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        cwd=GRASP_GYM_ROOT_DIR,
+    )
 
 
 @pytest.fixture(scope="module")
 def trained_pair(tmp_path_factory):
     log_dir = tmp_path_factory.mktemp("logs")
     for task in ("franka_grasp_snn", "franka_grasp_ann"):
-        p = _run("train.py", f"--task={task}", "--sim_device=cpu", "--num_envs=4", "--max_iterations=1",
-                 "--set", SHORT, log_dir=log_dir)
+        p = _run(
+            "train.py",
+            f"--task={task}",
+            "--sim_device=cpu",
+            "--num_envs=4",
+            "--max_iterations=1",
+            "--set",
+            SHORT,
+            log_dir=log_dir,
+        )
         assert p.returncode == 0, p.stderr[-2000:]
     return log_dir
 
 
 def test_energy_of_trained_policies(trained_pair):
-    p = _run("energy.py", "--task", "franka_grasp_snn", "--device", "cpu", "--num_envs", "4", "--steps", "3",
-             log_dir=trained_pair)
+    p = _run(
+        "energy.py",
+        "--task",
+        "franka_grasp_snn",
+        "--device",
+        "cpu",
+        "--num_envs",
+        "4",
+        "--steps",
+        "3",
+        log_dir=trained_pair,
+    )
     assert p.returncode == 0, p.stderr[-2000:]
     assert "Paper convention" in p.stdout and "SOP" in p.stdout
     (run,) = os.listdir(os.path.join(trained_pair, "franka_grasp_snn"))
@@ -45,14 +70,36 @@ def test_energy_of_trained_policies(trained_pair):
     assert os.path.isfile(os.path.join(trained_pair, "franka_grasp_snn", run, "energy.md"))
     # a log root outside the repository is left out of the report: <experiment>/<run>/<checkpoint>
     assert out["snn_checkpoint"].startswith(f"franka_grasp_snn/{run}/model_") and out["snn_checkpoint"].endswith(".pt")
-    again = _run("energy.py", "--task", "franka_grasp_snn", "--device", "cpu", "--num_envs", "4", "--steps", "3",
-                 log_dir=trained_pair)  # the tables exist: not measured again, not replaced
+    again = _run(
+        "energy.py",
+        "--task",
+        "franka_grasp_snn",
+        "--device",
+        "cpu",
+        "--num_envs",
+        "4",
+        "--steps",
+        "3",
+        log_dir=trained_pair,
+    )  # the tables exist: not measured again, not replaced
     assert again.returncode == 2 and "energy.md exists: pass --force to replace it" in again.stderr
 
 
 def test_wrong_model_kind_is_refused(trained_pair):
-    p = _run("energy.py", "--task", "franka_grasp_snn", "--ann_task", "franka_grasp_snn_vanilla", "--device", "cpu",
-             "--num_envs", "4", "--steps", "1", log_dir=trained_pair)
+    p = _run(
+        "energy.py",
+        "--task",
+        "franka_grasp_snn",
+        "--ann_task",
+        "franka_grasp_snn_vanilla",
+        "--device",
+        "cpu",
+        "--num_envs",
+        "4",
+        "--steps",
+        "1",
+        log_dir=trained_pair,
+    )
     assert p.returncode == 2 and "error" in p.stderr.strip().splitlines()[-1]
 
 
@@ -63,8 +110,9 @@ def test_missing_checkpoint_says_where_it_looked(tmp_path):
 
 
 def _run_paper(*args):
-    return subprocess.run([sys.executable, os.path.join(SCRIPTS, "energy.py"), *args], capture_output=True, text=True,
-                          timeout=120)
+    return subprocess.run(
+        [sys.executable, os.path.join(SCRIPTS, "energy.py"), *args], capture_output=True, text=True, timeout=120
+    )
 
 
 def test_script_paper(tmp_path):

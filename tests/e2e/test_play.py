@@ -1,4 +1,5 @@
 """scripts/play.py end to end on the CPU: success table, geometry, video, exports, curve, nothing replaced."""
+
 import json
 import math
 import os
@@ -100,14 +101,28 @@ def test_play_exports_reproduce_the_policy(played):
 
         evaluator = ReferenceEvaluator(onnx.load(onnx_path))
         run_onnx = lambda row: evaluator.run(None, {"obs": row})[0]  # noqa: E731
-    out = torch.cat([torch.as_tensor(run_onnx(x[i:i + 1].numpy())) for i in range(len(x))])  # batch 1 graph
+    out = torch.cat([torch.as_tensor(run_onnx(x[i : i + 1].numpy())) for i in range(len(x))])  # batch 1 graph
     torch.testing.assert_close(out, ref, atol=1e-5, rtol=1e-5)
 
 
 def test_play_curve_evaluates_every_checkpoint_oldest_first(log_dir, trained, played):
     # --load_run takes a run folder relative to the working directory too (here the repository root)
-    p = run_script("play.py", "--task", TASK, "--num_envs", "4", "--episodes", "4", "--set", SHORT, "--load_run",
-                   os.path.relpath(trained, GRASP_GYM_ROOT_DIR), "--curve", "--no_progress", log_dir=log_dir)
+    p = run_script(
+        "play.py",
+        "--task",
+        TASK,
+        "--num_envs",
+        "4",
+        "--episodes",
+        "4",
+        "--set",
+        SHORT,
+        "--load_run",
+        os.path.relpath(trained, GRASP_GYM_ROOT_DIR),
+        "--curve",
+        "--no_progress",
+        log_dir=log_dir,
+    )
     assert p.returncode == 0, p.stderr[-3000:]
     with open(os.path.join(trained, "eval_curve_model_1_4ep.json")) as f:
         curve = json.load(f)
@@ -124,8 +139,18 @@ def test_play_curve_evaluates_every_checkpoint_oldest_first(log_dir, trained, pl
 def test_an_evaluation_is_never_replaced_without_force(log_dir, trained, played):
     """The CPU default evaluates one episode per env (64, under a minute); a second identical call refuses to
     replace its file, --force replaces it."""
-    play = lambda *extra: run_script("play.py", "--task", TASK, "--set", SHORT, "--checkpoint_path",  # noqa: E731
-                                     os.path.join(trained, "model_1.pt"), "--no_progress", *extra, log_dir=log_dir)
+    play = lambda *extra: run_script(
+        "play.py",
+        "--task",
+        TASK,
+        "--set",
+        SHORT,
+        "--checkpoint_path",  # noqa: E731
+        os.path.join(trained, "model_1.pt"),
+        "--no_progress",
+        *extra,
+        log_dir=log_dir,
+    )
     p = play()
     assert p.returncode == 0, p.stderr[-3000:]
     assert "evaluating 64 episodes (the CPU default: one episode per env; --episodes to change)" in p.stdout
@@ -140,9 +165,25 @@ def test_an_evaluation_is_never_replaced_without_force(log_dir, trained, played)
 
 def test_export_and_video_without_an_evaluation(log_dir, trained):
     before = set(os.listdir(trained))
-    p = run_script("play.py", "--task", TASK, "--num_envs", "2", "--set", SHORT, "--checkpoint_path",
-                   os.path.join(trained, "model_0.pt"), "--no_eval", "--export", "jit", "--video", "--video_steps", "3",
-                   "--no_progress", log_dir=log_dir)
+    p = run_script(
+        "play.py",
+        "--task",
+        TASK,
+        "--num_envs",
+        "2",
+        "--set",
+        SHORT,
+        "--checkpoint_path",
+        os.path.join(trained, "model_0.pt"),
+        "--no_eval",
+        "--export",
+        "jit",
+        "--video",
+        "--video_steps",
+        "3",
+        "--no_progress",
+        log_dir=log_dir,
+    )
     assert p.returncode == 0, p.stderr[-3000:]
     assert "evaluating" not in p.stdout
     assert set(os.listdir(trained)) - before == {"play_model_0.mp4", "exported"}  # no eval_*.json

@@ -1,5 +1,6 @@
 """scripts/render_frame.py: the picture goes under the log root unless --out names a path, and is never replaced
 without --force (the README's picture in docs/images/ stays as committed)."""
+
 import os
 import subprocess
 import sys
@@ -13,8 +14,13 @@ COMMITTED = os.path.join(GRASP_GYM_ROOT_DIR, "docs", "images", "grasp_scene.png"
 
 
 def _render(*argv, log_dir):
-    return subprocess.run([sys.executable, SCRIPT, "--width", "64", "--height", "48", *argv], capture_output=True,
-                          text=True, timeout=300, env=dict(os.environ, GRASP_GYM_LOG_DIR=str(log_dir)))
+    return subprocess.run(
+        [sys.executable, SCRIPT, "--width", "64", "--height", "48", *argv],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=dict(os.environ, GRASP_GYM_LOG_DIR=str(log_dir)),
+    )
 
 
 def test_default_output_is_under_the_log_root_and_is_not_replaced(tmp_path):

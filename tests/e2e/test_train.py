@@ -1,4 +1,5 @@
 """scripts/train.py end to end on the CPU: the run folder, its output, resume, Ctrl-C, errors."""
+
 import json
 import os
 import re
@@ -51,8 +52,9 @@ def test_resume_restores_iteration_counters_normalizer_and_optimizer(trained, re
         assert f.read().strip() == os.path.join(trained, "model_1.pt")
     # model_1.pt holds iterations 0 and 1: the resumed run runs iterations 2 and 3 and saves the last as model_3.pt,
     # so no checkpoint name of the parent is written again with other contents
-    assert resumed.endswith("_resumed") and sorted(f for f in os.listdir(resumed) if f.endswith(".pt")) == \
-        ["model_3.pt"]
+    assert resumed.endswith("_resumed") and sorted(f for f in os.listdir(resumed) if f.endswith(".pt")) == [
+        "model_3.pt"
+    ]
     parent, child = load_ckpt(os.path.join(trained, "model_1.pt")), load_ckpt(os.path.join(resumed, "model_3.pt"))
     assert parent["iter"] == 1 and child["iter"] == 3
     # the counters continue from the parent's 48 steps instead of restarting at 0
@@ -68,11 +70,30 @@ def test_resume_restores_iteration_counters_normalizer_and_optimizer(trained, re
 
 def test_ctrl_c_saves_a_checkpoint(tmp_path):
     env = dict(os.environ, GRASP_GYM_LOG_DIR=str(tmp_path), PYTHONUNBUFFERED="1")
-    cmd = [sys.executable, os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "train.py"), "--sim_device", "cpu",
-           "--task", TASK, "--num_envs", "4", "--max_iterations", "1000", "--set", SHORT]
+    cmd = [
+        sys.executable,
+        os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "train.py"),
+        "--sim_device",
+        "cpu",
+        "--task",
+        TASK,
+        "--num_envs",
+        "4",
+        "--max_iterations",
+        "1000",
+        "--set",
+        SHORT,
+    ]
     # a shell that starts the suite in the background hands SIGINT down as ignored: give the child the default
-    p = subprocess.Popen(cmd, env=env, cwd=GRASP_GYM_ROOT_DIR, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                         text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    p = subprocess.Popen(
+        cmd,
+        env=env,
+        cwd=GRASP_GYM_ROOT_DIR,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     try:
         for line in p.stdout:
             if "Learning iteration 1/1000" in line:  # iteration 0 is done and saved, iteration 1 runs
@@ -91,8 +112,18 @@ def test_ctrl_c_saves_a_checkpoint(tmp_path):
 def test_train_py_distributed_without_torchrun_exits_with_one_line(tmp_path):
     env = {k: v for k, v in os.environ.items() if k not in ("WORLD_SIZE", "RANK", "LOCAL_RANK")}
     env["GRASP_GYM_LOG_DIR"] = str(tmp_path)
-    p = subprocess.run([sys.executable, os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "train.py"), "--distributed",
-                        "--task=franka_grasp_snn"], env=env, capture_output=True, text=True, timeout=300)
+    p = subprocess.run(
+        [
+            sys.executable,
+            os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "train.py"),
+            "--distributed",
+            "--task=franka_grasp_snn",
+        ],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert p.returncode == 2
     assert p.stderr.strip().splitlines()[-1].startswith("error: --distributed needs torchrun")
     assert os.listdir(tmp_path) == []  # nothing written

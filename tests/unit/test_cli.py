@@ -1,4 +1,5 @@
 """The scripts' command line: flags, the configs it changes (once, in order), devices, the checkpoint it names."""
+
 import os
 
 import pytest
@@ -14,9 +15,25 @@ def cpu_args(*argv):
 
 
 def test_flags_and_extra_flags(capsys):
-    args = parse_args([{"name": "--video", "action": "store_true", "help": "record"}],
-                      argv=["--sim_device", "cpu", "--num_envs", "32", "--set", "sim.dt=0.01", "--set", "train.seed=3",
-                            "--video", "--resume", "--load_run", "-1", "--checkpoint", "50"])
+    args = parse_args(
+        [{"name": "--video", "action": "store_true", "help": "record"}],
+        argv=[
+            "--sim_device",
+            "cpu",
+            "--num_envs",
+            "32",
+            "--set",
+            "sim.dt=0.01",
+            "--set",
+            "train.seed=3",
+            "--video",
+            "--resume",
+            "--load_run",
+            "-1",
+            "--checkpoint",
+            "50",
+        ],
+    )
     assert args.task == "franka_grasp_snn" and args.num_envs == 32 and args.video and args.resume
     assert args.overrides == ["sim.dt=0.01", "train.seed=3"] and args.rl_device == "cpu"
     for bad in (["--num_envs", "0"], ["--sim_device", "tpu"], ["--set", "nonsense"]):
@@ -28,9 +45,27 @@ def test_flags_and_extra_flags(capsys):
 
 def test_apply_args_sets_every_field_once():
     env_cfg, train_cfg = ChildCfg(), SmallPPO()
-    args = cpu_args("--num_envs", "5", "--seed", "11", "--max_iterations", "3", "--experiment_name", "x",
-                    "--run_name", "r", "--resume", "--load_run", "run_a", "--checkpoint", "20",
-                    "--set", "rewards.scales.task=4.0", "--set", "env.num_envs=6")
+    args = cpu_args(
+        "--num_envs",
+        "5",
+        "--seed",
+        "11",
+        "--max_iterations",
+        "3",
+        "--experiment_name",
+        "x",
+        "--run_name",
+        "r",
+        "--resume",
+        "--load_run",
+        "run_a",
+        "--checkpoint",
+        "20",
+        "--set",
+        "rewards.scales.task=4.0",
+        "--set",
+        "env.num_envs=6",
+    )
     apply_args(args, env_cfg, train_cfg)
     assert env_cfg.env.num_envs == 6  # --set comes after the flags
     assert env_cfg.rewards.scales.task == 4.0

@@ -1,4 +1,5 @@
 """Tests of grasp_gym.curriculum: stage schedule, blend, dead-zone rule, reset, resuming (CPU, hand values)."""
+
 import pytest
 import torch
 

@@ -1,4 +1,5 @@
 """Energy model: the paper's table, rate probes against hand counts, the SOP convention."""
+
 import json
 
 import pytest

@@ -1,4 +1,5 @@
 """The package's layering holds: imports only run downward, no cycles, no private name imported from elsewhere."""
+
 import ast
 import os
 
@@ -7,10 +8,17 @@ from grasp_gym import GRASP_GYM_ROOT_DIR
 PACKAGE = os.path.join(GRASP_GYM_ROOT_DIR, "grasp_gym")
 # bottom up (docs/architecture.md); a module may import its own layer and the ones below
 LAYERS = {
-    "paths": 0, "seeding": 0, "config": 0,
-    "sim": 1, "modules": 1, "algorithms": 1, "curriculum": 1, "energy": 1,
+    "paths": 0,
+    "seeding": 0,
+    "config": 0,
+    "sim": 1,
+    "modules": 1,
+    "algorithms": 1,
+    "curriculum": 1,
+    "energy": 1,
     "rl": 2,
-    "registry": 3, "envs": 3,  # envs/__init__.py registers the tasks in the registry (legged_gym's idiom)
+    "registry": 3,
+    "envs": 3,  # envs/__init__.py registers the tasks in the registry (legged_gym's idiom)
     "eval": 4,
     "lab": 5,
     "cli": 6,
@@ -69,7 +77,7 @@ def test_no_import_cycles():
         state[node] = "open"
         for nxt in graph[node]:
             if state.get(nxt) == "open":
-                cycles.append(trail[trail.index(nxt):] + [nxt])
+                cycles.append(trail[trail.index(nxt) :] + [nxt])
             elif nxt not in state:
                 visit(nxt, trail + [nxt])
         state[node] = "done"
@@ -85,6 +93,11 @@ def test_no_private_name_is_imported_across_modules():
     for folder in ("scripts", "tests"):
         for root, _, names in os.walk(os.path.join(GRASP_GYM_ROOT_DIR, folder)):
             files += [os.path.join(root, n) for n in names if n.endswith(".py")]
-    private = [f"{os.path.relpath(path, GRASP_GYM_ROOT_DIR)}: {target}.{name}"
-               for path in files for target, names in _imports(path) for name in names if name.startswith("_")]
+    private = [
+        f"{os.path.relpath(path, GRASP_GYM_ROOT_DIR)}: {target}.{name}"
+        for path in files
+        for target, names in _imports(path)
+        for name in names
+        if name.startswith("_")
+    ]
     assert not private, private

@@ -1,4 +1,5 @@
 """The task registry: names, fresh configs per call, the env and the runner built from finished configs."""
+
 import json
 import os
 
@@ -93,9 +94,11 @@ def test_the_registry_imports_first_in_a_fresh_interpreter():
     import subprocess
     import sys
 
-    code = ("from grasp_gym.registry import task_registry\n"
-            "import grasp_gym.envs\n"
-            "print(task_registry.get_cfgs('franka_grasp_snn')[0].env.num_envs)")
+    code = (
+        "from grasp_gym.registry import task_registry\n"
+        "import grasp_gym.envs\n"
+        "print(task_registry.get_cfgs('franka_grasp_snn')[0].env.num_envs)"
+    )
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr[-2000:]
     assert p.stdout.split() == ["8192"]  # FrankaGraspCfg.env.num_envs

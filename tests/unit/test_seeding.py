@@ -1,4 +1,5 @@
 """Seeding: the same seed gives the same draws; -1 draws a seed; each rank its own."""
+
 from grasp_gym.seeding import rank_seed, set_seed
 
 

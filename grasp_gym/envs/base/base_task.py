@@ -1,4 +1,5 @@
 """BaseTask: an rsl-rl VecEnv over one batched MuJoCo Warp simulation, with legged_gym's step skeleton."""
+
 from __future__ import annotations
 
 import math
@@ -76,7 +77,8 @@ class BaseTask(TaskHooks, VecEnv):
         # inductor fuses the step's ~500 small torch ops; the warp launches stay opaque (WarpSim._launch). "auto"
         # leaves the CPU eager: there compiling takes ~35 s on 2 cores and was not measured to pay off
         self.step_compiled = cfg.sim.compile_env_step is True or (
-            cfg.sim.compile_env_step == "auto" and self.device.type == "cuda")
+            cfg.sim.compile_env_step == "auto" and self.device.type == "cuda"
+        )
         if self.step_compiled:
             self._device_step = torch.compile(self._device_step, dynamic=False)
         self._init_buffers()
@@ -87,8 +89,11 @@ class BaseTask(TaskHooks, VecEnv):
             self.step_extras["final"] = {k: torch.zeros_like(v) for k, v in outcome.items()}
         self._prepare_reward_function()
         curriculum = cfg.curriculum
-        self.curriculum = Curriculum(curriculum, list(self.reward_scales), n, dev) \
-            if curriculum.enabled or curriculum.dead_zone.enabled else None
+        self.curriculum = (
+            Curriculum(curriculum, list(self.reward_scales), n, dev)
+            if curriculum.enabled or curriculum.dead_zone.enabled
+            else None
+        )
         self.obs_builder = ObservationBuilder(cfg, dev)
         self.episode_stats = EpisodeStats(
             list(self.reward_scales) + self._episode_metric_names(), n, dev, cfg.env.log_interval
@@ -185,8 +190,14 @@ class BaseTask(TaskHooks, VecEnv):
     # ------------------------------------------------------------------ step recording (CUDA graphs)
     def _should_record_step(self) -> bool:
         # two eager steps first: they build the lazy caches (observation vectors, cuBLAS handles) outside a capture
-        return (self.capture_step_enabled and self.cfg.sim.capture_env_step and self.sim.is_cuda
-                and self.sim.graphs_ready and not self._record_failed and self._eager_steps >= 2)
+        return (
+            self.capture_step_enabled
+            and self.cfg.sim.capture_env_step
+            and self.sim.is_cuda
+            and self.sim.graphs_ready
+            and not self._record_failed
+            and self._eager_steps >= 2
+        )
 
     def _record_step(self) -> None:
         """Record _device_step as a StepGraph; where that fails, warn once and stay eager (state is untouched)."""

@@ -1,4 +1,5 @@
 """BaseTaskCfg and BaseTaskCfgPPO: the sections every task config has, with legged_gym's nesting idiom."""
+
 from grasp_gym.config.base_config import BaseConfig
 
 

@@ -1,4 +1,5 @@
 """EpisodeStats: per-env episode sums and flags, averaged over the episodes that end in a log window."""
+
 from __future__ import annotations
 
 import torch

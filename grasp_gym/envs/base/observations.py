@@ -1,4 +1,5 @@
 """ObservationBuilder: named observation terms -> scaled, noisy, min-max-normalized, clipped groups."""
+
 from __future__ import annotations
 
 import torch
@@ -36,13 +37,16 @@ class ObservationBuilder:
             widths = [terms[t].shape[-1] for t in names]
 
             def per_entry(value_of) -> torch.Tensor:
-                return torch.cat([
-                    torch.as_tensor(value_of(t), dtype=torch.float32, device=self.device).expand(w)
-                    for t, w in zip(names, widths)
-                ])
+                return torch.cat(
+                    [
+                        torch.as_tensor(value_of(t), dtype=torch.float32, device=self.device).expand(w)
+                        for t, w in zip(names, widths)
+                    ]
+                )
 
-            amplitude = {t: self.noise_scales.get(t, 0.0) * self.noise_level if noisy and self.add_noise else 0.0
-                         for t in names}
+            amplitude = {
+                t: self.noise_scales.get(t, 0.0) * self.noise_level if noisy and self.add_noise else 0.0 for t in names
+            }
             vec = {"noise": per_entry(amplitude.get), "any_noise": any(a != 0.0 for a in amplitude.values())}
             if self.minmax:
                 vec["low"] = per_entry(lambda t: self.bounds[t][0])

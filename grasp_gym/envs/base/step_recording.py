@@ -4,6 +4,7 @@ A replayed graph reads and writes the buffers it was recorded with. State carrie
 therefore be updated in place; only attributes that the step recomputes before anything reads them (the task's
 step_outputs) may be rebound, and after the recording they keep pointing at the graph's static outputs.
 """
+
 from __future__ import annotations
 
 import warnings
@@ -66,15 +67,20 @@ def record_step(env, step_fn):
         graph.record(env.sim, step_fn)
     except Exception as err:  # noqa: BLE001 - any capture failure (e.g. a sync in a task hook) falls back
         restore(env, snap)
-        warnings.warn(f"recording env.step as CUDA graphs failed ({type(err).__name__}: {err}); stepping eagerly "
-                      "(sim.capture_env_step=False skips the attempt)", stacklevel=2)
+        warnings.warn(
+            f"recording env.step as CUDA graphs failed ({type(err).__name__}: {err}); stepping eagerly "
+            "(sim.capture_env_step=False skips the attempt)",
+            stacklevel=2,
+        )
         return None
     rebound = rebound_since(env, snap)
     unexpected = unexpected_rebinds(env, rebound)
     if unexpected:
         restore(env, snap)
-        warnings.warn(f"{type(env).__name__}'s step rebinds {unexpected}: state carried between steps must be updated "
-                      "in place (or listed in step_outputs if recomputed before every read); stepping eagerly",
-                      stacklevel=2)
+        warnings.warn(
+            f"{type(env).__name__}'s step rebinds {unexpected}: state carried between steps must be updated "
+            "in place (or listed in step_outputs if recomputed before every read); stepping eagerly",
+            stacklevel=2,
+        )
         return None
     return graph, rebound

@@ -1,4 +1,5 @@
 """TaskHooks: what a task implements on top of BaseTask, each hook with its default (or the error that names it)."""
+
 from __future__ import annotations
 
 import torch

@@ -1,4 +1,5 @@
 """FrankaGrasp: reach and grasp a cube with the Panda; the paper's five reward components."""
+
 from __future__ import annotations
 
 import mujoco
@@ -25,8 +26,10 @@ class FrankaGrasp(BaseTask):
         if need is None:
             raise ValueError(f"control.mode must be 'ee' or 'joint', got '{self.cfg.control.mode}'")
         if self.num_actions != need:
-            raise ValueError(f"control.mode '{self.cfg.control.mode}' takes {need} actions but env.num_actions is "
-                             f"{self.num_actions} (--set env.num_actions={need})")
+            raise ValueError(
+                f"control.mode '{self.cfg.control.mode}' takes {need} actions but env.num_actions is "
+                f"{self.num_actions} (--set env.num_actions={need})"
+            )
         mjm, sim, dev = self.mj_model, self.sim, self.device
         obj = mujoco.mjtObj
         jid = lambda n: sim.name_to_id(obj.mjOBJ_JOINT, n)  # noqa: E731
@@ -105,8 +108,15 @@ class FrankaGrasp(BaseTask):
             pads = sim.contacts_with([self.left_pad, self.right_pad], self.cube_geom)
             contacts = (pads[:, 0], pads[:, 1])
         self.geo = compute_geometry(
-            sim, self.site_ids, self.finger_qadr, self.finger_act, self.cube_qadr, contacts, self.cfg.rewards,
-            self.cube_half, self.cube_rest_z,
+            sim,
+            self.site_ids,
+            self.finger_qadr,
+            self.finger_act,
+            self.cube_qadr,
+            contacts,
+            self.cfg.rewards,
+            self.cube_half,
+            self.cube_rest_z,
         )
         if after_reset:
             # the worlds that kept going keep this step's velocity; new episodes start at rest (_on_reset set
@@ -158,8 +168,11 @@ class FrankaGrasp(BaseTask):
         super().check_termination()
 
     def _episode_outcome(self) -> dict:
-        return {"grasp_success": self.grasp_success, "lift_success": self.lift_success,
-                "time_to_grasp": self.time_to_grasp}  # decisions, -1 = never
+        return {
+            "grasp_success": self.grasp_success,
+            "lift_success": self.lift_success,
+            "time_to_grasp": self.time_to_grasp,
+        }  # decisions, -1 = never
 
     def _episode_metric_names(self) -> list:
         return ["Success/grasp", "Success/lift"]
@@ -238,4 +251,3 @@ class FrankaGrasp(BaseTask):
     def _reward_action_rate(self) -> torch.Tensor:
         """Beyond the paper: -|a|^2 keeps commands smooth (scale 0 in the paper-faithful tasks)."""
         return -torch.sum(self.actions * self.actions, dim=1)
-

@@ -1,4 +1,5 @@
 """Configs of the Franka grasp tasks: SNN/ANN x curriculum/vanilla, and a lift variant."""
+
 import math
 
 from grasp_gym.envs.base.base_task_config import BaseTaskCfg, BaseTaskCfgPPO
@@ -42,6 +43,7 @@ class FrankaGraspCfg(BaseTaskCfg):
     class normalization(BaseTaskCfg.normalization):
         class obs_scales:
             grip_vel = 0.5
+
         minmax_bounds = {
             "grip_pos": ([0.0, -0.6, -0.05], [0.9, 0.6, 0.9]),
             "cube_pos": ([0.2, -0.45, -0.05], [0.9, 0.45, 0.5]),

@@ -1,4 +1,5 @@
 """FrankaReach: move the grip site to a random target point above the table (no grasp); the example task."""
+
 from __future__ import annotations
 
 import torch

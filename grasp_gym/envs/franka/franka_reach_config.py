@@ -1,4 +1,5 @@
 """Configs of the example task franka_reach_snn: the grasp task's configs with a target point instead of the cube."""
+
 from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspCfg, FrankaGraspCfgPPO
 
 REACH_POLICY_TERMS = ["grip_pos", "target_delta", "grip_vel"]

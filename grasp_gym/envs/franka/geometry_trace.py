@@ -5,6 +5,7 @@ open (results/2026-12-14_cpu_hover/README.md). Every world is reset, the policy 
 decision records the mean and std over the worlds still in that first episode of the quantities below (a world whose
 episode ended early, e.g. because the cube fell, drops out: "alive" counts those left).
 """
+
 import torch
 
 # name -> (unit, what it is), all read from the env's GraspGeometry after each decision
@@ -61,8 +62,12 @@ def trace_geometry(env, policy, num_decisions: int | None = None) -> dict:
                 row["mean"][name] = float(v.mean())
                 row["std"][name] = float(v.std()) if n > 1 else 0.0
             rows.append(row)
-    return {"num_envs": int(env.num_envs), "dt": float(env.dt),
-            "fields": {k: {"unit": u, "doc": d} for k, (u, d) in GEOMETRY_FIELDS.items()}, "rows": rows}
+    return {
+        "num_envs": int(env.num_envs),
+        "dt": float(env.dt),
+        "fields": {k: {"unit": u, "doc": d} for k, (u, d) in GEOMETRY_FIELDS.items()},
+        "rows": rows,
+    }
 
 
 def format_trace(trace: dict, every: int = 50) -> str:

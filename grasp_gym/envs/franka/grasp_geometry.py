@@ -1,4 +1,5 @@
 """The geometric quantities of the paper's reward (d, d_lf, d_rf, d_align, d_mid, ...), computed once a step."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass

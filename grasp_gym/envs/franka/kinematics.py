@@ -1,4 +1,5 @@
 """Batched rotation and inverse-kinematics helpers in torch (quaternions w, x, y, z as in MuJoCo)."""
+
 from __future__ import annotations
 
 import torch

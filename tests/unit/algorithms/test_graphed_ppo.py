@@ -4,6 +4,7 @@ Both algorithms get deep copies of one spiking actor/critic and the same stored 
 RNG seed: rsl-rl's mini-batch permutation is the first draw of both, so the parameters, losses and learning rate
 must agree to float rounding.
 """
+
 import copy
 
 import pytest
@@ -20,8 +21,10 @@ NUM_ENVS, STEPS, NUM_ACTIONS = 32, 6, 7
 
 
 def _obs(gen: torch.Generator) -> TensorDict:
-    return TensorDict({"policy": torch.randn(NUM_ENVS, 18, generator=gen),
-                       "critic": torch.randn(NUM_ENVS, 30, generator=gen)}, batch_size=[NUM_ENVS])
+    return TensorDict(
+        {"policy": torch.randn(NUM_ENVS, 18, generator=gen), "critic": torch.randn(NUM_ENVS, 30, generator=gen)},
+        batch_size=[NUM_ENVS],
+    )
 
 
 def _pair(model: str = "snn", **alg_cfg):
@@ -31,8 +34,15 @@ def _pair(model: str = "snn", **alg_cfg):
     obs = _obs(gen)
     groups = {"actor": ["policy"], "critic": ["critic"]}
     cls, kwargs = (SpikingModel, {}) if model == "snn" else (MLPModel, {"hidden_dims": [32], "activation": "elu"})
-    actor = cls(obs, groups, "actor", NUM_ACTIONS, obs_normalization=True,
-                distribution_cfg={"class_name": "GaussianDistribution", "init_std": 0.5}, **kwargs)
+    actor = cls(
+        obs,
+        groups,
+        "actor",
+        NUM_ACTIONS,
+        obs_normalization=True,
+        distribution_cfg={"class_name": "GaussianDistribution", "init_std": 0.5},
+        **kwargs,
+    )
     critic = cls(obs, groups, "critic", 1, obs_normalization=True, **kwargs)
     algs = []
     for cls in (PPO, GraphedPPO):
@@ -77,8 +87,10 @@ def test_update_matches_rsl_rl(model, desired_kl):
     for name in ("actor_state_dict", "critic_state_dict"):
         for key, value in ref_state[name].items():
             torch.testing.assert_close(state[name][key], value, rtol=1e-4, atol=1e-6)
-    changed = any(not torch.equal(a, b) for a, b in
-                  zip(ref_state["actor_state_dict"].values(), _pair(model)[0].save()["actor_state_dict"].values()))
+    changed = any(
+        not torch.equal(a, b)
+        for a, b in zip(ref_state["actor_state_dict"].values(), _pair(model)[0].save()["actor_state_dict"].values())
+    )
     assert changed  # the update moved the parameters (the comparison above is not between untouched copies)
     assert graphed.storage.step == 0  # storage cleared, as rsl-rl does
 
@@ -88,8 +100,13 @@ def test_value_clip_flag_matches_rsl_rl_both_ways():
     # fixed step moves the values by more than the 0.2 clip within the update, so the branches really differ there
     value_losses = {}
     for clipped in (True, False):
-        reference, graphed = _pair(num_learning_epochs=3, num_mini_batches=2, learning_rate=0.05, schedule="fixed",
-                                   use_clipped_value_loss=clipped)
+        reference, graphed = _pair(
+            num_learning_epochs=3,
+            num_mini_batches=2,
+            learning_rate=0.05,
+            schedule="fixed",
+            use_clipped_value_loss=clipped,
+        )
         ref_losses, losses = _update_both(reference, graphed)
         assert losses == pytest.approx(ref_losses, rel=1e-5)
         value_losses[clipped] = losses["value"]

@@ -1,4 +1,5 @@
 """Number checks: every number of a config finite, the fields with a range inside it, the field named."""
+
 import pytest
 from fakes import ChildCfg, SmallPPO
 

@@ -1,4 +1,5 @@
 """BaseConfig instantiation, field reflection and dict round trips of config objects."""
+
 import inspect
 
 import pytest

@@ -1,4 +1,5 @@
 """docs/configuration.md cannot drift: every config field is listed, every listed path exists, defaults match."""
+
 import ast
 import os
 import re
@@ -79,8 +80,9 @@ def test_every_field_is_documented_and_every_documented_path_exists(cls):
     assert not sorted(required - set(listed)), f"fields of {cls.__name__} missing from the doc"
     assert not sorted(set(listed) - set(fields)), f"paths in the doc that {cls.__name__} does not have"
     new_sections = sections - (walk(parent(), prefix)[1] if parent else set())
-    unmentioned = [s for s in sorted(new_sections) if f"`{s}`" not in part and not any(p.startswith(s + ".")
-                                                                                       for p in listed)]
+    unmentioned = [
+        s for s in sorted(new_sections) if f"`{s}`" not in part and not any(p.startswith(s + ".") for p in listed)
+    ]
     assert not unmentioned, f"sections of {cls.__name__} not mentioned in the doc"
 
 

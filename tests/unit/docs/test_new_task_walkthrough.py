@@ -1,4 +1,5 @@
 """docs/new_task.md shows the example task's code: every block is in its file, every class and method is shown."""
+
 import ast
 import os
 import re

@@ -1,4 +1,5 @@
 """evaluate_policy on a real CPU env: Wilson intervals, every episode counted once, the return split by term."""
+
 import json
 
 import pytest
@@ -50,7 +51,7 @@ def test_evaluate_splits_the_return_into_its_reward_terms():
     for _ in range(3):  # half an episode before the evaluation: its reset must not carry these sums over
         env.step(zeros)
     result = evaluate_policy(env, lambda obs: zeros, num_episodes=8, progress=False)
-    terms = {k[len("mean_return_"):]: v for k, v in result.items() if k.startswith("mean_return_")}
+    terms = {k[len("mean_return_") :]: v for k, v in result.items() if k.startswith("mean_return_")}
     assert set(terms) == set(env.reward_scales)  # prox_align, grip_geom, task, pose, pose_penalty
     # the reward is the sum of its terms (only_positive_rewards is off), so the term returns add up to the return
     assert sum(terms.values()) == pytest.approx(result["mean_return"], rel=1e-5)

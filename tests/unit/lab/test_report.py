@@ -1,4 +1,5 @@
 """Experiment bookkeeping: TensorBoard scalars -> CSV rows, time-to-threshold, figures and results README."""
+
 import json
 import os
 
@@ -44,8 +45,9 @@ def test_report_draws_figures_and_table(tmp_path):
         _write_events(str(events), curve)
         write_csv(scalar_rows(str(events), 8192, 24), str(folder / "scalars.csv"))
         (folder / "meta.json").write_text(json.dumps({"task": task, "seed": 1, "card": "TEST CARD"}))
-        (folder / "eval.json").write_text(json.dumps({"episodes": 1000, "grasp_rate": rate, "grasp_ci": [rate - 0.02,
-                                                      rate + 0.02], "lift_rate": 0.0}))
+        (folder / "eval.json").write_text(
+            json.dumps({"episodes": 1000, "grasp_rate": rate, "grasp_ci": [rate - 0.02, rate + 0.02], "lift_rate": 0.0})
+        )
     (tmp_path / "notes.md").write_text("These runs are made up for the test.\n")
     readme = write_report(str(tmp_path))
     text = open(readme).read()
@@ -57,13 +59,21 @@ def test_report_draws_figures_and_table(tmp_path):
     for png in ("success_vs_steps.png", "return_vs_steps.png", "reward_components.png"):
         assert os.path.getsize(tmp_path / png) > 1000
     rows = json.loads((tmp_path / "summary.json").read_text())["runs"]  # one per run: what a published page keeps
-    assert [(r["grasp_rate"], r["iterations"], r["env_steps"]) for r in rows] == [(0.4, 3, 3 * 8192 * 24),
-                                                                                 (0.912, 3, 3 * 8192 * 24)]
+    assert [(r["grasp_rate"], r["iterations"], r["env_steps"]) for r in rows] == [
+        (0.4, 3, 3 * 8192 * 24),
+        (0.912, 3, 3 * 8192 * 24),
+    ]
     # a page drawn elsewhere (results/<name>/ to publish) holds the README, figures and summary, not the runs
     page = tmp_path / "page"
     write_report(str(page), str(tmp_path))
-    assert sorted(os.listdir(page)) == ["README.md", "return_vs_steps.png", "reward_components.png",
-                                        "success_vs_steps.png", "summary.csv", "summary.json"]
+    assert sorted(os.listdir(page)) == [
+        "README.md",
+        "return_vs_steps.png",
+        "reward_components.png",
+        "success_vs_steps.png",
+        "summary.csv",
+        "summary.json",
+    ]
 
 
 def test_time_to_threshold_uses_the_checkpoint_evaluations(tmp_path):
@@ -93,8 +103,9 @@ def test_report_gives_the_spread_over_seeds(tmp_path):
         _write_events(str(events), [0.0, rate, rate])
         write_csv(scalar_rows(str(events), 8192, 24), str(folder / "scalars.csv"))
         (folder / "meta.json").write_text(json.dumps({"task": "franka_grasp_snn", "seed": seed, "card": "TEST CARD"}))
-        (folder / "eval.json").write_text(json.dumps({"episodes": 1000, "grasp_rate": rate, "grasp_ci": [rate - 0.02,
-                                                      rate + 0.02], "lift_rate": 0.0}))
+        (folder / "eval.json").write_text(
+            json.dumps({"episodes": 1000, "grasp_rate": rate, "grasp_ci": [rate - 0.02, rate + 0.02], "lift_rate": 0.0})
+        )
     text = open(write_report(str(tmp_path))).read()
     # mean of 90 % and 50 % is 70 %; each lies 20 points from it (the std over seeds, ddof 0)
     assert "| SNN + CRL | ≈ 80 % | 70.0 ± 20.0 % | 90.0 % (88.0–92.0), 50.0 % (48.0–52.0) |" in text

@@ -22,8 +22,16 @@ def _model(dist: str | None = "GaussianDistribution", **kwargs) -> tuple[Spiking
     torch.manual_seed(0)
     obs = TensorDict({"policy": 3.0 + torch.randn(B, N0) * torch.linspace(0.5, 4.0, N0)}, batch_size=[B])
     dist_cfg = {"class_name": dist} if dist else None
-    model = SpikingModel(obs, {"actor": ["policy"]}, "actor", A, hidden_dims=[N1], obs_normalization=True,
-                         distribution_cfg=dist_cfg, **kwargs)
+    model = SpikingModel(
+        obs,
+        {"actor": ["policy"]},
+        "actor",
+        A,
+        hidden_dims=[N1],
+        obs_normalization=True,
+        distribution_cfg=dist_cfg,
+        **kwargs,
+    )
     with torch.no_grad():
         model.mlp.fc_in.bias.normal_(0.0, 0.5)  # non-zero b_in, so the bias path is exercised
         model.mlp.fc_out.bias.normal_(0.0, 0.5)
@@ -95,8 +103,12 @@ def _nir_actions(graph, obs: torch.Tensor) -> tuple[np.ndarray, dict]:
 
 @pytest.mark.parametrize(
     "readout,integrator,dist",
-    [("mean", False, "GaussianDistribution"), ("mean", True, "GaussianDistribution"),
-     ("last", False, "HeteroscedasticGaussianDistribution"), ("mean", False, None)],
+    [
+        ("mean", False, "GaussianDistribution"),
+        ("mean", True, "GaussianDistribution"),
+        ("last", False, "HeteroscedasticGaussianDistribution"),
+        ("mean", False, None),
+    ],
 )
 def test_round_trip_matches_spikes_and_actions(tmp_path, readout, integrator, dist):
     model, obs = _model(dist, readout=readout, lam=0.3, resistance=1.5, v_threshold=0.8, snn_timesteps=6)
@@ -140,8 +152,9 @@ def test_file_node_types_parameters_and_metadata(tmp_path, capsys):
 
 def test_integrator_readout_node(tmp_path):
     model, _ = _model(snn_timesteps=4)
-    graph = nir.read(export_runner_nir(types.SimpleNamespace(alg=types.SimpleNamespace(get_policy=lambda: model)),
-                                       str(tmp_path)))
+    graph = nir.read(
+        export_runner_nir(types.SimpleNamespace(alg=types.SimpleNamespace(get_policy=lambda: model)), str(tmp_path))
+    )
     assert _chain(graph)[-2:] == ["li", "output"]  # default: no integrator node
     export_nir(model, tmp_path / "m.nir", dt=1e-3, mean_as_integrator=True, verbose=False)
     graph = nir.read(tmp_path / "m.nir")
@@ -152,8 +165,11 @@ def test_integrator_readout_node(tmp_path):
 
 @pytest.mark.parametrize(
     "kwargs,match",
-    [({"encoder": "lcc"}, "latency-encoder"), ({"reset": "subtract"}, "subtract"),
-     ({"dist": "BetaDistribution"}, "BetaDistribution")],
+    [
+        ({"encoder": "lcc"}, "latency-encoder"),
+        ({"reset": "subtract"}, "subtract"),
+        ({"dist": "BetaDistribution"}, "BetaDistribution"),
+    ],
 )
 def test_refuses_what_nir_cannot_express(tmp_path, kwargs, match):
     dist = kwargs.pop("dist", "GaussianDistribution")

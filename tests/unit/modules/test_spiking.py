@@ -233,8 +233,14 @@ ONNX_CALLS = {  # rsl-rl-lib 5.5.2's runner calls as_onnx(), 5.5.1's as_onnx(ver
 def test_as_onnx_takes_the_call_of_either_rsl_rl_release(call):
     export, verbose = ONNX_CALLS[call]
     obs = TensorDict({"policy": torch.randn(4, 5)}, batch_size=[4])
-    model = SpikingModel(obs, {"actor": ["policy"]}, "actor", 3, hidden_dims=[16],
-                         distribution_cfg={"class_name": "GaussianDistribution"})
+    model = SpikingModel(
+        obs,
+        {"actor": ["policy"]},
+        "actor",
+        3,
+        hidden_dims=[16],
+        distribution_cfg={"class_name": "GaussianDistribution"},
+    )
     exportable = export(model)
     assert exportable.verbose is verbose and exportable.input_names == ["obs"]
     (dummy,) = exportable.get_dummy_inputs()

@@ -1,4 +1,5 @@
 """Checkpoint files: which one a run folder offers, which run is the latest, what a safe load accepts."""
+
 import os
 
 import pytest
@@ -16,9 +17,13 @@ def test_find_checkpoint(tmp_path):
     root = tmp_path / "franka_grasp_snn"
     with pytest.raises(FileNotFoundError, match=f"no runs in {root}"):
         find_checkpoint(str(root))
-    for f in ("2024-01-01_00-00-00_a/model_50.pt", "2024-01-02_00-00-00_b/model_2.pt",
-              "2024-01-02_00-00-00_b/model_10.pt", "2024-01-02_00-00-00_b/model_9.pt.tmp",
-              "2024-01-03_00-00-00_crashed/train_cfg.yaml"):
+    for f in (
+        "2024-01-01_00-00-00_a/model_50.pt",
+        "2024-01-02_00-00-00_b/model_2.pt",
+        "2024-01-02_00-00-00_b/model_10.pt",
+        "2024-01-02_00-00-00_b/model_9.pt.tmp",
+        "2024-01-03_00-00-00_crashed/train_cfg.yaml",
+    ):
         _touch(str(root / f))
     latest = root / "2024-01-02_00-00-00_b"
     assert find_checkpoint(str(root)) == str(latest / "model_10.pt")
@@ -44,8 +49,16 @@ def test_the_latest_run_is_the_one_saved_last_not_the_last_name(tmp_path):
 
 def test_load_checkpoint_takes_tensors_and_refuses_the_rest(tmp_path):
     good = tmp_path / "good.pt"
-    torch.save({"actor_state_dict": {"w": torch.ones(2)}, "critic_state_dict": {}, "optimizer_state_dict": {},
-                "iter": 4, "infos": {"env_state": {"common_step_counter": 96}}}, good)
+    torch.save(
+        {
+            "actor_state_dict": {"w": torch.ones(2)},
+            "critic_state_dict": {},
+            "optimizer_state_dict": {},
+            "iter": 4,
+            "infos": {"env_state": {"common_step_counter": 96}},
+        },
+        good,
+    )
     assert load_checkpoint(str(good))["iter"] == 4
     (tmp_path / "noise.pt").write_bytes(b"x" * 100)
     with pytest.raises(CheckpointError, match=r"cannot read \S*noise\.pt: not a torch checkpoint or corrupt"):

@@ -1,4 +1,5 @@
 """DeviceEpisodeLogger keeps the same last-100 episode returns and lengths as rsl-rl's own Logger, without syncs."""
+
 import torch
 from rsl_rl.utils.logger import Logger
 

@@ -1,4 +1,5 @@
 """torchrun bookkeeping without NCCL: rank -> device, rank-0-only run folders, argument errors."""
+
 from types import SimpleNamespace
 
 import pytest
@@ -24,11 +25,14 @@ def test_rank_zero_is_the_only_writer():
     assert configure_distributed(SimpleNamespace(distributed=False)) == DistributedInfo()
 
 
-@pytest.mark.parametrize("env, message", [
-    ({}, "needs torchrun"),
-    ({"WORLD_SIZE": "2", "RANK": "2", "LOCAL_RANK": "0"}, "inconsistent torchrun ranks"),
-    ({"WORLD_SIZE": "two"}, "must be integers"),
-])
+@pytest.mark.parametrize(
+    "env, message",
+    [
+        ({}, "needs torchrun"),
+        ({"WORLD_SIZE": "2", "RANK": "2", "LOCAL_RANK": "0"}, "inconsistent torchrun ranks"),
+        ({"WORLD_SIZE": "two"}, "must be integers"),
+    ],
+)
 def test_bad_torchrun_environments(env, message):
     with pytest.raises(ValueError, match=message):
         read_torchrun_env(env)

@@ -1,4 +1,5 @@
 """GraspGymRunner: env state in checkpoints, iteration numbers across a resume, safe and device-fitted loading."""
+
 import os
 
 import pytest
@@ -28,8 +29,9 @@ def test_runner_checkpoints_env_state(tmp_path):
     runner2.load(str(tmp_path / "model_1.pt"))
     assert env2.counter == 123 and runner2.current_learning_iteration == 1
     env3 = small_env()
-    GraspGymRunner(env3, train_cfg_to_runner_dict(SmallPPO()), None).load(str(tmp_path / "model_1.pt"),
-                                                                           load_cfg={"actor": True})
+    GraspGymRunner(env3, train_cfg_to_runner_dict(SmallPPO()), None).load(
+        str(tmp_path / "model_1.pt"), load_cfg={"actor": True}
+    )
     assert env3.counter == 0  # a partial load_cfg without env_state leaves the env alone
 
 

@@ -1,4 +1,5 @@
 """The rsl-rl runner dict of a train config: what OnPolicyRunner, its Logger and PPO read."""
+
 import inspect
 
 from fakes import SmallPPO, small_env

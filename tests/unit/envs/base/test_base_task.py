@@ -1,4 +1,5 @@
 """BaseTask over MuJoCo Warp on the CPU: shapes, finiteness, time-outs, masked resets, overflow, NaN worlds."""
+
 import pytest
 import torch
 from helpers import make_cpu_env

@@ -1,4 +1,5 @@
 """sim.compile_env_step: the torch.compile'd step gives the plain step's observations, rewards and resets."""
+
 import torch
 import torch._inductor.config as inductor_config
 from helpers import make_cpu_env

@@ -1,4 +1,5 @@
 """The bookkeeping that makes a recorded step safe to replay: which bindings a step changed, putting them back."""
+
 import torch
 
 from grasp_gym.envs.base import step_recording

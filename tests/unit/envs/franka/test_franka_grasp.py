@@ -1,4 +1,5 @@
 """The Franka grasp task on the CPU: reward terms by hand, delta observation, IK, a scripted grasp, termination."""
+
 import dataclasses
 import math
 
@@ -18,9 +19,17 @@ def _geometry_with(env, **fields):
 def coeffs(grasp_env, monkeypatch):
     """Round coefficients so the expected rewards can be written down by hand."""
     r = grasp_env.cfg.rewards
-    for name, value in dict(alpha=[1.0, 0.5, 1.0, 0.5], kappa=[10.0, 20.0, 10.0, 20.0], beta=[1.0, 1.0, 1.0],
-                            xi=[50.0, 20.0, 50.0], gamma=1.0, varsigma=5.0, delta=[1.0, 1.0],
-                            vartheta=[5.0, 1.0, 2.0], penalty_lambda=0.5).items():
+    for name, value in dict(
+        alpha=[1.0, 0.5, 1.0, 0.5],
+        kappa=[10.0, 20.0, 10.0, 20.0],
+        beta=[1.0, 1.0, 1.0],
+        xi=[50.0, 20.0, 50.0],
+        gamma=1.0,
+        varsigma=5.0,
+        delta=[1.0, 1.0],
+        vartheta=[5.0, 1.0, 2.0],
+        penalty_lambda=0.5,
+    ).items():
         monkeypatch.setattr(r, name, value)
     return r
 
@@ -34,8 +43,7 @@ def test_prox_align_by_hand(grasp_env, coeffs):
 
 def test_grip_geom_by_hand(grasp_env, coeffs):
     env = grasp_env
-    env.geo = _geometry_with(env, z_lf=0.03, z_rf=0.02, z_mid=0.075, z_cube=0.025, opening=0.07,
-                             opening_target=0.05)
+    env.geo = _geometry_with(env, z_lf=0.03, z_rf=0.02, z_mid=0.075, z_cube=0.025, opening=0.07, opening_target=0.05)
     # (1 - tanh(50*0.01)) + (1 - tanh(20*0.05)) + exp(-50*0.02) = 0.5378828 + 0.2384058 + 0.3678794
     assert torch.allclose(env._reward_grip_geom(), torch.full((8,), 1.1441680), atol=1e-6)
 
@@ -113,8 +121,12 @@ def test_scripted_grasp_sets_grasped_then_lifted(grasp_env, monkeypatch):
     cube = torch.tensor([0.5, 0.0, env.cube_rest_z])
     _place_cube(env, cube, cube_yaw)
     assert torch.all(env.geo.eps_xy < 1e-3)
-    phases = [(cube + torch.tensor([0, 0, 0.12]), 1.0, 60), (cube, 1.0, 60), (cube, -1.0, 25),
-              (cube + torch.tensor([0, 0, 0.10]), -1.0, 50)]
+    phases = [
+        (cube + torch.tensor([0, 0, 0.12]), 1.0, 60),
+        (cube, 1.0, 60),
+        (cube, -1.0, 25),
+        (cube + torch.tensor([0, 0, 0.10]), -1.0, 50),
+    ]
     grasped_seen = torch.zeros(8, dtype=torch.bool)
     for target, grip, steps in phases:
         for _ in range(steps):

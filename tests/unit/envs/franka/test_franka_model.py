@@ -23,8 +23,17 @@ DH = [
 ]
 D_FLANGE = 0.107
 # Franka datasheet limits.
-Q_LIMITS = np.array([[-2.8973, 2.8973], [-1.7628, 1.7628], [-2.8973, 2.8973], [-3.0718, -0.0698],
-                     [-2.8973, 2.8973], [-0.0175, 3.7525], [-2.8973, 2.8973]])
+Q_LIMITS = np.array(
+    [
+        [-2.8973, 2.8973],
+        [-1.7628, 1.7628],
+        [-2.8973, 2.8973],
+        [-3.0718, -0.0698],
+        [-2.8973, 2.8973],
+        [-0.0175, 3.7525],
+        [-2.8973, 2.8973],
+    ]
+)
 TAU_LIMITS = np.array([87, 87, 87, 87, 12, 12, 12], dtype=float)
 DQ_LIMITS = np.array([2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61])
 Q_HOME = np.array([0, -0.785, 0, -2.356, 0, 1.571, 0.785])
@@ -170,7 +179,7 @@ def test_contacts_in_random_configs_are_grasp_pairs(model):
     for _ in range(300):
         mujoco.mj_resetDataKeyframe(model, d, model.key("home").id)
         d.qpos[adr] = rng.uniform(Q_LIMITS[:, 0], Q_LIMITS[:, 1])
-        d.qpos[_cube_qadr(model):_cube_qadr(model) + 3] = rng.uniform([0.3, -0.3, 0.0], [0.8, 0.3, 0.4])
+        d.qpos[_cube_qadr(model) : _cube_qadr(model) + 3] = rng.uniform([0.3, -0.3, 0.0], [0.8, 0.3, 0.4])
         mujoco.mj_forward(model, d)
         for c in d.contact[: d.ncon]:
             names = (_geom_name(model, c.geom1), _geom_name(model, c.geom2))
@@ -243,7 +252,7 @@ def test_scripted_pinch_lifts_cube(model):
     mujoco.mj_forward(model, d)
     rot_down = d.site("grip_site").xmat.reshape(3, 3).copy()  # approach -z, fingers along world y
     cube = _cube_qadr(model)
-    cube_c = d.qpos[cube:cube + 3].copy()
+    cube_c = d.qpos[cube : cube + 3].copy()
     q_grasp = _ik(model, mujoco.MjData(model), cube_c, rot_down, Q_HOME)
     q_lift = _ik(model, mujoco.MjData(model), cube_c + [0, 0, 0.10], rot_down, q_grasp)
 
@@ -271,7 +280,7 @@ def test_scripted_pinch_lifts_cube(model):
     z_rise = d.qpos[cube + 2] - cube_c[2]
     assert z_rise > 0.09
     # still pinched at the TCP and not spun about the pinch axis
-    assert np.linalg.norm(d.qpos[cube:cube + 3] - d.site("grip_site").xpos) < 0.01
+    assert np.linalg.norm(d.qpos[cube : cube + 3] - d.site("grip_site").xpos) < 0.01
     assert abs(d.qpos[cube + 3]) > np.cos(0.1 / 2)
 
 
@@ -284,7 +293,7 @@ def test_mujoco_warp_pinch_lifts_cube(model):
     mujoco.mj_forward(model, mjd)
     rot_down = mjd.site("grip_site").xmat.reshape(3, 3).copy()
     cube = _cube_qadr(model)
-    cube_c = mjd.qpos[cube:cube + 3].copy()
+    cube_c = mjd.qpos[cube : cube + 3].copy()
     q_grasp = _ik(model, mujoco.MjData(model), cube_c, rot_down, Q_HOME)
     q_lift = _ik(model, mujoco.MjData(model), cube_c + [0, 0, 0.10], rot_down, q_grasp)
     mjd.qpos[_arm_qadr(model)] = q_grasp

@@ -1,4 +1,5 @@
 """The example task franka_reach_snn (docs/new_task.md): build, observation, reward by hand, success, training."""
+
 import os
 import re
 

@@ -1,4 +1,5 @@
 """play.py --geometry's trace: one episode of grasp geometry, worlds dropping out when their episode ends."""
+
 import pytest
 import torch
 from helpers import knock_cube_off
