@@ -154,7 +154,7 @@ def readme_text(runs: dict, energy_md: str | None = None, notes_md: str | None =
         "",
         "Every number here is read from the experiment's runs (written by `scripts/experiment.py run`; each "
         "run's `train_cfg.yaml`, `env_cfg.yaml` and `meta.json` hold its settings) and listed per run in "
-        "`summary.csv` / `summary.json` beside this page; redraw it with `python scripts/experiment.py report "
+        "`summary.csv` beside this page; redraw it with `python scripts/experiment.py report "
         "--runs <experiment folder> --out <this folder>`.",
         "",
     ]
@@ -266,20 +266,17 @@ def summary_rows(runs: dict) -> list:
     return rows
 
 
-def write_summary(runs: dict, folder: str) -> list:
-    """summary.csv and summary.json (the same rows) in folder; returns their paths."""
+def write_summary(runs: dict, folder: str) -> str:
+    """summary.csv in folder (summary_rows, one row per run); returns its path."""
     from grasp_gym.lab.run_logs import write_csv
 
-    rows = summary_rows(runs)
-    paths = [os.path.join(folder, "summary.csv"), os.path.join(folder, "summary.json")]
-    write_csv(rows, paths[0])
-    with open(paths[1], "w") as f:
-        json.dump({"runs": rows}, f, indent=1)
-    return paths
+    path = os.path.join(folder, "summary.csv")
+    write_csv(summary_rows(runs), path)
+    return path
 
 
 def write_report(results_dir: str, runs_dir: str | None = None) -> str:
-    """Draw the three figures, write summary.csv/json and README.md into results_dir from the runs of runs_dir
+    """Draw the three figures, write summary.csv and README.md into results_dir from the runs of runs_dir
     (default: results_dir; a published page keeps only these files, its raw runs stay under logs/); return the
     README path. results_dir's energy.md and notes.md, where present, go into the README."""
     runs_dir = results_dir if runs_dir is None else runs_dir

@@ -1,5 +1,6 @@
 """Experiment bookkeeping: TensorBoard scalars -> CSV rows, time-to-threshold, figures and results README."""
 
+import csv
 import json
 import os
 
@@ -58,7 +59,11 @@ def test_report_draws_figures_and_table(tmp_path):
     assert "Not run yet: SNN vanilla, ANN vanilla." in text
     for png in ("success_vs_steps.png", "return_vs_steps.png", "reward_components.png"):
         assert os.path.getsize(tmp_path / png) > 1000
-    rows = json.loads((tmp_path / "summary.json").read_text())["runs"]  # one per run: what a published page keeps
+    with open(tmp_path / "summary.csv") as f:  # one row per run: what a published page keeps
+        rows = [
+            {k: float(v) if k in ("grasp_rate", "iterations", "env_steps") else v for k, v in row.items()}
+            for row in csv.DictReader(f)
+        ]
     assert [(r["grasp_rate"], r["iterations"], r["env_steps"]) for r in rows] == [
         (0.4, 3, 3 * 8192 * 24),
         (0.912, 3, 3 * 8192 * 24),
@@ -72,7 +77,6 @@ def test_report_draws_figures_and_table(tmp_path):
         "reward_components.png",
         "success_vs_steps.png",
         "summary.csv",
-        "summary.json",
     ]
 
 
