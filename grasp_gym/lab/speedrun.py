@@ -1,0 +1,153 @@
+"""Time to a working policy: train a task alone, evaluate it every few seconds of training on a fixed set of
+deterministic episodes (outside the timed training), and report when it first reached 50 / 90 / 95 % success,
+in seconds of training and from process start, with the start-up broken down."""
+
+from __future__ import annotations
+
+import time
+
+import torch
+
+from grasp_gym.eval.evaluation import evaluate_policy
+
+THRESHOLDS = (0.5, 0.9, 0.95)
+
+
+class Clock:
+    """Wall-clock phases from a start time (the process's, or the script's first line), synced with the device."""
+
+    def __init__(self, start: float, device: str) -> None:
+        self.start, self.device, self.phases = start, device, {}
+        self._mark = start
+
+    def sync(self) -> None:
+        """Wait for the device's queued work (CUDA)."""
+        if str(self.device).startswith("cuda"):
+            torch.cuda.synchronize(self.device)
+
+    def lap(self, name: str) -> float:
+        """Close the phase `name` (seconds since the previous lap) and return its length."""
+        self.sync()
+        now = time.perf_counter()
+        self.phases[name] = now - self._mark
+        self._mark = now
+        return self.phases[name]
+
+    def since_start(self) -> float:
+        """Seconds since the start."""
+        return time.perf_counter() - self.start
+
+
+def warm_up_env(env, steps: int = 3) -> None:
+    """A few steps with zero actions: the step's torch.compile and, on CUDA, its recording as graphs happen here
+    (state is reset afterwards), so the training iterations time training alone."""
+    with torch.inference_mode():
+        zeros = torch.zeros(env.num_envs, env.num_actions, device=env.device)
+        for _ in range(steps):
+            env.step(zeros)
+        env.reset()
+
+
+def evaluate_fixed(eval_env, runner, episodes: int, seed: int) -> dict:
+    """The runner's deterministic policy on the same `episodes` episodes every call: the torch RNG is forked and
+    seeded for the evaluation's resets, so training draws what it would have drawn without it."""
+    devices = [eval_env.device] if eval_env.device.type == "cuda" else []
+    with torch.random.fork_rng(devices=devices):
+        torch.manual_seed(seed)
+        policy = runner.get_inference_policy(device=eval_env.device)
+        result = evaluate_policy(eval_env, policy, episodes, progress=False)
+    runner.alg.train_mode()
+    return result
+
+
+def first_reaching(points: list, metric: str, threshold: float) -> dict | None:
+    """The first evaluation point whose success rate is at or above threshold (None if none is)."""
+    return next((p for p in points if p[metric] >= threshold), None)
+
+
+def train_with_evaluations(
+    runner,
+    eval_env,
+    clock: Clock,
+    metric: str,
+    iterations_per_chunk: int,
+    max_train_s: float,
+    max_iterations: int,
+    episodes: int,
+    eval_seed: int,
+    startup_s: float,
+) -> dict:
+    """Learn in chunks of iterations; after each, evaluate (untimed). Stops once the last threshold is reached, or
+    at max_train_s of training, or max_iterations. Returns the points and the time to each threshold, in seconds of
+    training and from process start (startup_s + training: the evaluations are not counted)."""
+    steps_per_iteration = runner.env.num_envs * runner.cfg["num_steps_per_env"]
+    points, train_s, done_iterations = [], 0.0, 0
+    while done_iterations < max_iterations and train_s < max_train_s:
+        chunk = min(iterations_per_chunk, max_iterations - done_iterations)
+        clock.sync()
+        start = time.perf_counter()
+        runner.learn(num_learning_iterations=chunk, init_at_random_ep_len=done_iterations == 0)
+        clock.sync()
+        train_s += time.perf_counter() - start
+        done_iterations += chunk
+        result = evaluate_fixed(eval_env, runner, episodes, eval_seed)
+        point = {
+            "iteration": runner.current_learning_iteration,
+            "env_steps": done_iterations * steps_per_iteration,
+            "train_s": train_s,
+            "process_s": startup_s + train_s,
+            metric: result[metric],
+        }
+        points.append(point)
+        print(
+            f"[speedrun] it {point['iteration']}: {metric} {100 * point[metric]:.1f} % after {train_s:.1f} s of "
+            f"training ({point['process_s']:.1f} s from start, evaluations excluded)",
+            flush=True,
+        )
+        if result[metric] >= THRESHOLDS[-1]:
+            break
+    reached = {}
+    for threshold in THRESHOLDS:
+        hit = first_reaching(points, metric, threshold)
+        reached[f"{int(round(100 * threshold))}"] = (
+            None if hit is None else {k: hit[k] for k in ("iteration", "env_steps", "train_s", "process_s")}
+        )
+    return {"points": points, "time_to": reached, "train_s": train_s, "iterations": done_iterations}
+
+
+def markdown_table(results: list) -> str:
+    """One row per speedrun result (scripts/speedrun.py's JSON): time to each threshold, final success, start-up."""
+
+    def cell(r, key):
+        hit = r["time_to"].get(key)
+        return "not reached" if hit is None else f"{hit['train_s']:.0f} s ({hit['process_s']:.0f} s)"
+
+    head = [
+        "task",
+        "seed",
+        "card",
+        *[f"{k} %: training (from start)" for k in ("50", "90", "95")],
+        "final success",
+        "start-up s",
+        "env-steps/s",
+    ]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in results:
+        lines.append(
+            "| "
+            + " | ".join(
+                [
+                    r["task"],
+                    str(r["seed"]),
+                    r["card"],
+                    cell(r, "50"),
+                    cell(r, "90"),
+                    cell(r, "95"),
+                    f"{100 * r['final'][r['metric']]:.1f} %",
+                    f"{r['startup_s']:.1f}",
+                    f"{r['env_steps_per_s']:,.0f}",
+                ]
+            )
+            + " |"
+        )
+    return "\n".join(lines) + "\n"

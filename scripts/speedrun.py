@@ -1,0 +1,147 @@
+"""Seconds to a grasping policy: train one task alone, evaluate it every few seconds of training on 1000 fixed
+deterministic episodes (untimed), and report the time to 50 / 90 / 95 % success.
+
+    python scripts/speedrun.py --task=franka_grasp_snn --seed 1 [--max_train_s 120] [--chunk 5] [--out DIR]
+    python scripts/speedrun.py --summarize RESULT.json [...]      # the Markdown table of several runs
+
+Writes <date>_<card>_<task>_seed<seed>.json under $GRASP_GYM_LOG_DIR/speedrun/ (or --out; an existing one is replaced
+only with --force): the start-up phases (imports, configs, env build = warp compile or cache load and physics graph
+capture, runner build = models, env warm-up = the step's torch.compile and CUDA-graph recording, policy warm-up = the
+actor's compile), every evaluation point, the time to each threshold in seconds of training and from process start
+(start-up + training, evaluations excluded), and the final policy's success.
+"""
+
+import time
+
+START = time.perf_counter()  # the clock starts before the heavy imports
+
+import datetime  # noqa: E402
+import json  # noqa: E402
+import os  # noqa: E402
+import sys  # noqa: E402
+
+SPEEDRUN_FLAGS = [
+    {"name": "--max_train_s", "type": float, "default": 120.0, "help": "stop after this much training (s)"},
+    {"name": "--chunk", "type": int, "default": 5, "help": "training iterations between evaluations"},
+    {"name": "--eval_episodes", "type": int, "default": 1000, "help": "episodes of every evaluation"},
+    {"name": "--eval_seed", "type": int, "default": 12345, "help": "seed of the fixed evaluation episodes"},
+    {"name": "--metric", "default": "grasp", "help": "the success flag to time (grasp, lift, reach, ...)"},
+    {"name": "--out", "default": None, "help": "folder of the result JSON (default <log root>/speedrun)"},
+    {"name": "--force", "action": "store_true", "help": "replace a result of the same day, card, task and seed"},
+    {"name": "--summarize", "nargs": "+", "default": None, "metavar": "JSON", "help": "print the table of results"},
+]
+
+
+def card_name(device: str) -> str:
+    """The GPU's name (or 'cpu')."""
+    import torch
+
+    return torch.cuda.get_device_name(torch.device(device)) if str(device).startswith("cuda") else "cpu"
+
+
+def speedrun(args) -> dict:
+    """Build, warm up, train with evaluations, evaluate the final policy; returns the result dict."""
+    import torch
+
+    import grasp_gym.envs  # noqa: F401  (registers the tasks)
+    from grasp_gym import cli
+    from grasp_gym.lab.speedrun import Clock, evaluate_fixed, train_with_evaluations, warm_up_env
+    from grasp_gym.paths import log_root, refuse_existing
+    from grasp_gym.registry import task_registry
+    from grasp_gym.seeding import set_seed
+
+    clock = Clock(START, args.sim_device)
+    clock.lap("imports")
+    card = card_name(args.sim_device)
+    env_cfg, train_cfg = cli.configs_for(args)
+    slug = "-".join(card.lower().replace("nvidia", " ").split())
+    out_dir = args.out or os.path.join(log_root(), "speedrun")
+    path = os.path.join(out_dir, f"{datetime.date.today().isoformat()}_{slug}_{args.task}_seed{train_cfg.seed}.json")
+    refuse_existing([path], args.force)
+    metric = f"{args.metric}_rate"
+    eval_cfg = task_registry.get_cfgs(args.task)[0]
+    cli.apply_args(args, eval_cfg, task_registry.get_cfgs(args.task)[1])  # the same --set overrides
+    eval_cfg.env.num_envs = min(args.eval_episodes, 1000)
+    eval_cfg.sim.compile_env_step = False  # a few hundred steps do not repay the compilation
+    train_cfg.seed = set_seed(train_cfg.seed)
+    clock.lap("configs")
+    env = task_registry.make_env(args.task, env_cfg, args.sim_device)
+    clock.lap("env_build")
+    runner = task_registry.make_runner(env, train_cfg, None, args.rl_device)
+    clock.lap("runner_build")
+    warm_up_env(env)
+    clock.lap("env_warm_up")
+    with torch.inference_mode():
+        runner.alg.act(env.get_observations().to(args.rl_device))
+    clock.lap("policy_warm_up")
+    startup = sum(clock.phases.values())  # the phases so far, from the script's first line
+    with torch.random.fork_rng(devices=[env.device] if env.device.type == "cuda" else []):
+        eval_env = task_registry.make_env(args.task, eval_cfg, args.sim_device)  # its resets leave training's draws
+    clock.lap("eval_env_build")  # the harness: not part of the start-up
+    run = train_with_evaluations(
+        runner,
+        eval_env,
+        clock,
+        metric,
+        args.chunk,
+        args.max_train_s,
+        train_cfg.runner.max_iterations,
+        args.eval_episodes,
+        args.eval_seed,
+        startup,
+    )
+    final = evaluate_fixed(eval_env, runner, args.eval_episodes, args.eval_seed)
+    steps = run["iterations"] * env.num_envs * train_cfg.runner.num_steps_per_env
+    result = {
+        "task": args.task,
+        "seed": train_cfg.seed,
+        "card": card,
+        "device": args.sim_device,
+        "metric": metric,
+        "num_envs": env.num_envs,
+        "overrides": args.overrides,
+        "phases_s": clock.phases,
+        "startup_s": startup,
+        "env_steps_per_s": steps / run["train_s"],
+        **run,
+        "final": final,
+        "torch": torch.__version__,
+    }
+    # the policy stays under the log root even when --out is a tracked folder (benchmarks/): no .pt is published
+    checkpoint = os.path.join(log_root(), "speedrun", os.path.basename(path)[: -len(".json")] + ".pt")
+    os.makedirs(os.path.dirname(checkpoint), exist_ok=True)
+    os.makedirs(out_dir, exist_ok=True)
+    runner.save(checkpoint)
+    result["checkpoint"] = checkpoint
+    with open(path, "w") as f:
+        json.dump(result, f, indent=1)
+    print(f"[speedrun] wrote {path}")
+    return result
+
+
+def main(argv=None) -> int:
+    """Entry point with one-line errors for bad input."""
+    from grasp_gym import cli
+    from grasp_gym.lab.speedrun import markdown_table
+
+    args = cli.parse_args(SPEEDRUN_FLAGS, argv)
+    try:
+        if args.summarize:
+            results = []
+            for name in args.summarize:
+                with open(name) as f:
+                    results.append(json.load(f))
+            print(markdown_table(results), end="")
+            return 0
+        if args.chunk < 1 or args.eval_episodes < 1 or args.max_train_s <= 0:
+            raise ValueError("--chunk, --eval_episodes and --max_train_s must be positive")
+        result = speedrun(args)
+    except (ValueError, KeyError, FileNotFoundError, OSError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    print(markdown_table([result]), end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
