@@ -3,6 +3,15 @@
 import pytest
 from helpers import make_cpu_env
 
+from grasp_gym.eval.video import select_gl_backend
+
+# mujoco reads MUJOCO_GL when it is first imported: a headless backend is chosen before any test module imports it,
+# so in-process renders work (where none works, the render tests fail with the renderer's own error)
+try:
+    select_gl_backend()
+except RuntimeError:
+    pass
+
 
 @pytest.fixture(scope="session")
 def grasp_env():

@@ -11,6 +11,8 @@ from grasp_gym.envs.franka.franka_grasp_config import (
     FrankaLiftCfg,
     FrankaLiftCfgPPO,
 )
+from grasp_gym.envs.franka.franka_pick import FrankaPick
+from grasp_gym.envs.franka.franka_pick_config import FrankaPickAnnCfgPPO, FrankaPickCfg, FrankaPickCfgPPO
 from grasp_gym.envs.franka.franka_reach import FrankaReach
 from grasp_gym.envs.franka.franka_reach_config import FrankaReachCfg, FrankaReachCfgPPO
 from grasp_gym.registry import task_registry
@@ -20,4 +22,6 @@ task_registry.register("franka_grasp_ann", FrankaGrasp, FrankaGraspCfg(), Franka
 task_registry.register("franka_grasp_snn_vanilla", FrankaGrasp, FrankaGraspVanillaCfg(), FrankaGraspSnnVanillaCfgPPO())
 task_registry.register("franka_grasp_ann_vanilla", FrankaGrasp, FrankaGraspVanillaCfg(), FrankaGraspAnnVanillaCfgPPO())
 task_registry.register("franka_lift_snn", FrankaGrasp, FrankaLiftCfg(), FrankaLiftCfgPPO())
+task_registry.register("franka_pick_snn", FrankaPick, FrankaPickCfg(), FrankaPickCfgPPO())
+task_registry.register("franka_pick_ann", FrankaPick, FrankaPickCfg(), FrankaPickAnnCfgPPO())
 task_registry.register("franka_reach_snn", FrankaReach, FrankaReachCfg(), FrankaReachCfgPPO())

@@ -86,16 +86,34 @@ class WorldRenderer:
                 f"MUJOCO_GL=egl or osmesa, or a size within the model's offwidth/offheight"
             ) from None
 
-    def render(self, qpos: torch.Tensor) -> np.ndarray:
-        """One tiled RGB frame (uint8) of the worlds' joint positions qpos [num_worlds, nq] (warp sim view)."""
+    def render(self, qpos: torch.Tensor, markers=()) -> np.ndarray:
+        """One tiled RGB frame (uint8) of the worlds' joint positions qpos [num_worlds, nq] (warp sim view), with
+        markers [(world, position (3,), radius m, rgba)] drawn as spheres (the task's render_markers, e.g. goals)."""
         host = qpos[self.env_ids].detach().cpu().numpy()  # one device->host copy per frame
         frames = []
-        for data, q in zip(self.datas, host):
+        for world, data, q in zip(self.env_ids, self.datas, host):
             data.qpos[:] = q
             self.mujoco.mj_forward(self.model, data)
             self.renderer.update_scene(data, camera=self.camera)
+            for _, pos, radius, rgba in (m for m in markers if m[0] == world):
+                self._add_sphere(pos, radius, rgba)
             frames.append(self.renderer.render())
         return tile(frames)
+
+    def _add_sphere(self, pos, radius: float, rgba) -> None:
+        """A sphere in the scene about to be rendered (visual only: the physics never sees it)."""
+        scene = self.renderer.scene
+        if scene.ngeom >= scene.maxgeom:
+            return
+        self.mujoco.mjv_initGeom(
+            scene.geoms[scene.ngeom],
+            self.mujoco.mjtGeom.mjGEOM_SPHERE,
+            np.array([radius, 0.0, 0.0]),
+            np.asarray(pos, dtype=np.float64),
+            np.eye(3).flatten(),
+            np.asarray(rgba, dtype=np.float32),
+        )
+        scene.ngeom += 1
 
     def close(self) -> None:
         """Free the GL context."""
@@ -153,7 +171,7 @@ def record_video(
                 obs, _, dones, _ = env.step(policy(obs))
                 if recurrent:
                     policy.reset(dones)
-                writer.append_data(renderer.render(env.sim.qpos))
+                writer.append_data(renderer.render(env.sim.qpos, env.render_markers(renderer.env_ids)))
         writer.close()
         os.replace(partial, path)
     finally:

@@ -52,3 +52,7 @@ class TaskHooks:
     def _step_log(self) -> dict:
         """Per-step scalars for extras['log'] (curriculum weights, rates)."""
         return {}
+
+    def render_markers(self, env_ids) -> list:
+        """Spheres drawn into play.py's video for the worlds env_ids (e.g. goals): [(world, position, radius, rgba)]."""
+        return []

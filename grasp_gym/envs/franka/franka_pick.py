@@ -1,0 +1,85 @@
+"""FrankaPick: grasp the cube and bring it to a goal in the air; success as ManiSkill3's PickCube (2.5 cm)."""
+
+from __future__ import annotations
+
+import torch
+
+from grasp_gym.envs.franka.franka_grasp import FrankaGrasp
+
+
+class FrankaPick(FrankaGrasp):
+    """FrankaGrasp plus a goal per env, "goal_delta" / "goal_pos" observations and a goal-tracking reward.
+
+    Pick success: the cube centre within rewards.goal_tolerance of the goal while the grasp has held for
+    success.hold_steps decisions; "placed and static" also needs every arm joint slower than
+    rewards.static_joint_speed (ManiSkill3's is_robot_static)."""
+
+    def _init_buffers(self) -> None:
+        super()._init_buffers()
+        n, dev, region = self.num_envs, self.device, self.cfg.init_state.goal_region
+        self.goal_low = torch.tensor([region["x"][0], region["y"][0], self.table_top + region["z"][0]], device=dev)
+        self.goal_high = torch.tensor([region["x"][1], region["y"][1], self.table_top + region["z"][1]], device=dev)
+        self.goal_pos = torch.zeros(n, 3, device=dev)
+        self.pick_success = torch.zeros(n, dtype=torch.bool, device=dev)
+        self.placed_static_success = torch.zeros(n, dtype=torch.bool, device=dev)
+        self.time_to_pick = torch.full((n,), -1, dtype=torch.long, device=dev)
+
+    def _on_reset(self, mask: torch.Tensor) -> None:
+        super()._on_reset(mask)
+        self.pick_success.masked_fill_(mask, False)
+        self.placed_static_success.masked_fill_(mask, False)
+        self.time_to_pick.masked_fill_(mask, -1)
+        u = torch.rand(self.num_envs, 3, device=self.device)
+        sample = self.goal_low + u * (self.goal_high - self.goal_low)
+        torch.where(mask.unsqueeze(1), sample, self.goal_pos, out=self.goal_pos)  # in place: carried state
+
+    def goal_distance(self) -> torch.Tensor:
+        """Distance from the cube centre to the goal per env (m)."""
+        return torch.linalg.norm(self.goal_pos - self.geo.cube_pos, dim=-1)
+
+    def check_termination(self) -> None:
+        super().check_termination()  # the grasp streak of this decision first
+        placed = (self.goal_distance() < self.cfg.rewards.goal_tolerance) & (
+            self.grasp_streak >= self.cfg.success.hold_steps
+        )
+        arm_speed = self.sim.qvel[:, self.arm_vadr].abs().amax(dim=-1)
+        newly = placed & ~self.pick_success
+        torch.where(newly, self.episode_length_buf, self.time_to_pick, out=self.time_to_pick)
+        self.pick_success |= placed
+        self.placed_static_success |= placed & (arm_speed < self.cfg.rewards.static_joint_speed)
+
+    def _episode_outcome(self) -> dict:
+        return {
+            **super()._episode_outcome(),
+            "pick_success": self.pick_success,
+            "placed_static_success": self.placed_static_success,
+            "time_to_pick": self.time_to_pick,
+        }
+
+    def _observation_terms(self) -> dict:
+        terms = super()._observation_terms()
+        terms["goal_delta"] = self.goal_pos - self.geo.cube_pos
+        terms["goal_pos"] = self.goal_pos
+        return terms
+
+    def _reward_goal(self) -> torch.Tensor:
+        """grasped x (1 - tanh(goal_kappa * |goal - cube|)): 1 with the held cube at the goal (m)."""
+        return (1.0 - torch.tanh(self.cfg.rewards.goal_kappa * self.goal_distance())) * self.geo.grasped.float()
+
+    def _episode_metric_names(self) -> list:
+        return super()._episode_metric_names() + ["Success/pick", "Success/placed_static"]
+
+    def _episode_metrics(self) -> dict:
+        return {
+            **super()._episode_metrics(),
+            "Success/pick": self.pick_success,
+            "Success/placed_static": self.placed_static_success,
+        }
+
+    def _step_log(self) -> dict:
+        return {**super()._step_log(), "Geometry/d_goal": self.goal_distance().mean()}
+
+    def render_markers(self, env_ids) -> list:
+        """The goal of each filmed world as a green sphere: [(world, position (3,), radius m, rgba)]."""
+        radius, positions = self.cfg.viewer.goal_marker_radius, self.goal_pos[list(env_ids)].cpu()
+        return [(i, pos, radius, (0.1, 0.9, 0.2, 0.6)) for i, pos in zip(env_ids, positions)]

@@ -1,0 +1,70 @@
+"""Configs of the pick task: the grasp task's configs with a goal in the air for the grasped cube."""
+
+from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspAnnCfgPPO, FrankaGraspCfg, FrankaGraspCfgPPO
+
+# 18 actor inputs, the paper's N0: cube_pos of the grasp task (recoverable as grip_pos + delta) makes room for the
+# vector from the cube to the goal
+PICK_POLICY_TERMS = ["grip_pos", "delta", "goal_delta", "grip_yaw_rel", "grip_tilt", "finger_pos", "grip_vel"]
+PICK_PRIVILEGED_TERMS = ["cube_pos", "goal_pos", "arm_qpos", "pad_contacts", "cube_lin_vel"]
+
+
+class FrankaPickCfg(FrankaGraspCfg):
+    """Grasp the cube and bring it to a goal up to 30 cm above the table (ManiSkill3 PickCube's success rule)."""
+
+    class env(FrankaGraspCfg.env):
+        num_observations = 18
+
+    class init_state(FrankaGraspCfg.init_state):
+        # m; x, y in the world frame over the cube region, z of the cube centre above the table top; sampled
+        # uniformly per env at every reset
+        goal_region = {"x": [0.40, 0.65], "y": [-0.20, 0.20], "z": [0.05, 0.30]}
+
+    class observations(FrankaGraspCfg.observations):
+        policy = PICK_POLICY_TERMS
+        critic = PICK_POLICY_TERMS + PICK_PRIVILEGED_TERMS
+
+    class normalization(FrankaGraspCfg.normalization):
+        minmax_bounds = {
+            **FrankaGraspCfg.normalization.minmax_bounds,
+            "goal_delta": ([-0.5, -0.6, -0.1], [0.5, 0.6, 0.5]),
+            "goal_pos": ([0.3, -0.3, 0.0], [0.8, 0.3, 0.4]),
+        }
+
+    class rewards(FrankaGraspCfg.rewards):
+        class scales(FrankaGraspCfg.rewards.scales):
+            lift = 2.0  # grasped x the cube's rise, saturating at lift_height
+            goal = 4.0  # grasped x (1 - tanh(goal_kappa * |goal - cube|))
+
+        goal_kappa = 5.0  # 1/m, ManiSkill3 PickCube's place reward: 0.88 of its maximum at 2.5 cm
+        goal_tolerance = 0.025  # m: the cube centre within this of the goal counts as placed (ManiSkill3)
+        static_joint_speed = 0.2  # rad/s: every arm joint slower than this counts as the arm at rest (ManiSkill3)
+
+    class curriculum(FrankaGraspCfg.curriculum):
+        # the paper's two stages, with the new terms half-weighted while the grasp is learned
+        stages = [
+            {
+                "until_step": 2000,
+                "weights": {"prox_align": 1.0, "grip_geom": 0.3, "task": 0.5, "pose": 1.0, "lift": 0.5, "goal": 0.5},
+            },
+            {
+                "until_step": None,
+                "weights": {"prox_align": 0.7, "grip_geom": 1.0, "task": 1.0, "pose": 0.5, "lift": 1.0, "goal": 1.0},
+            },
+        ]
+
+    class viewer(FrankaGraspCfg.viewer):
+        goal_marker_radius = 0.012  # m: the goal drawn as a sphere in play.py --video
+
+
+class FrankaPickCfgPPO(FrankaGraspCfgPPO):
+    """The paper's fully spiking actor-critic on the pick task, logged under its own experiment."""
+
+    class runner(FrankaGraspCfgPPO.runner):
+        experiment_name = "franka_pick_snn"
+
+
+class FrankaPickAnnCfgPPO(FrankaGraspAnnCfgPPO):
+    """The ANN baseline on the pick task, logged under its own experiment."""
+
+    class runner(FrankaGraspAnnCfgPPO.runner):
+        experiment_name = "franka_pick_ann"

@@ -1,0 +1,108 @@
+"""The pick task on the CPU: goals inside their region, the goal terms by hand, success only placed and held."""
+
+import dataclasses
+import math
+
+import pytest
+import torch
+from helpers import make_cpu_env
+
+TASK = "franka_pick_snn"
+NUM_ENVS = 4
+
+
+@pytest.fixture(scope="module")
+def pick_env():
+    return make_cpu_env(NUM_ENVS, task=TASK)
+
+
+def test_builds_with_18_actor_inputs_and_the_pick_rewards(pick_env):
+    env = pick_env
+    assert env.obs_buf["policy"].shape == (NUM_ENVS, 18)  # the paper's N0: goal_delta in place of cube_pos
+    assert env.obs_buf["critic"].shape == (NUM_ENVS, 18 + 3 + 3 + 7 + 2 + 3)  # + cube, goal, arm, contacts, cube vel
+    assert {"lift", "goal"} <= set(env.reward_scales) and env.curriculum is not None
+    assert {"pick_success", "placed_static_success", "time_to_pick"} <= set(env.extras["final"])
+
+
+def test_goals_lie_in_the_region_and_only_reset_envs_get_new_ones(pick_env):
+    env = pick_env
+    env.reset()
+    region = env.cfg.init_state.goal_region
+    low = torch.tensor([region["x"][0], region["y"][0], env.table_top + region["z"][0]])
+    high = torch.tensor([region["x"][1], region["y"][1], env.table_top + region["z"][1]])
+    assert torch.all((env.goal_pos >= low) & (env.goal_pos <= high))
+    assert torch.unique(env.goal_pos[:, 2]).numel() == NUM_ENVS  # drawn per env
+    before = env.goal_pos.clone()
+    env.reset_idx(torch.tensor([2]))
+    assert torch.any(env.goal_pos != before, dim=1).tolist() == [False, False, True, False]
+
+
+def test_goal_observation_and_reward_by_hand(pick_env):
+    env = pick_env
+    env.reset()
+    cube = env.geo.cube_pos.clone()
+    env.goal_pos.copy_(cube + torch.tensor([0.06, 0.0, 0.08]))  # 0.1 m away (6-8-10)
+    layout = {name: (a, b) for name, a, b in env.obs_builder.layout(env._observation_terms())}
+    a, b = layout["goal_delta"]
+    expected = torch.tensor([0.06, 0.0, 0.08]).expand(NUM_ENVS, 3)
+    assert torch.allclose(env.compute_observations()["policy"][:, a:b], expected, atol=1e-6)
+    assert torch.allclose(env.goal_distance(), torch.full((NUM_ENVS,), 0.1), atol=1e-6)
+    assert torch.all(env._reward_goal() == 0.0)  # nothing is grasped at the start: the term is off
+    env.geo = dataclasses.replace(env.geo, grasped=torch.ones(NUM_ENVS, dtype=torch.bool))  # as if held:
+    # 1 - tanh(goal_kappa x 0.1) = 1 - tanh(0.5)
+    assert torch.allclose(env._reward_goal(), torch.full((NUM_ENVS,), 1.0 - math.tanh(0.5)), atol=1e-6)
+    env.reset()
+
+
+def _ee_action_towards(env, target, grip):
+    """Proportional end-effector command towards target (m) with a gripper command in [-1, 1]."""
+    a = torch.zeros(env.num_envs, 7)
+    a[:, 0:3] = torch.clamp((target - env.geo.grip_pos) / env.cfg.control.pos_scale, -1.0, 1.0)
+    a[:, 6] = grip
+    return a
+
+
+def test_success_needs_the_cube_held_within_the_tolerance_of_the_goal(pick_env, monkeypatch):
+    env = pick_env
+    monkeypatch.setattr(env.cfg.init_state, "joint_noise", 0.0)
+    env.reset()
+    y_axis = env.sim.site_xmat[0, env.site_ids["grip_site"]].reshape(3, 3)[:, 1]
+    yaw = float(torch.atan2(y_axis[1], y_axis[0]))
+    cube = torch.tensor([0.5, 0.0, env.cube_rest_z])  # square to the fingers, below the grip site
+    qpos = env.sim.qpos.clone()
+    c = env.cube_qadr
+    qpos[:, c : c + 3] = cube
+    qpos[:, c + 3 : c + 7] = torch.tensor([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
+    env.sim.set_state(qpos)
+    env._compute_derived()
+    lifted = cube + torch.tensor([0.0, 0.0, 0.10])
+    env.goal_pos.copy_(lifted + torch.tensor([0.0, 0.0, 0.04]))  # 4 cm above where the script lifts to
+    for target, grip, steps in [
+        (cube + torch.tensor([0, 0, 0.12]), 1.0, 60),
+        (cube, 1.0, 60),
+        (cube, -1.0, 25),
+        (lifted, -1.0, 50),
+    ]:
+        for _ in range(steps):
+            env.step(_ee_action_towards(env, target, grip))
+    assert env.grasp_success.all() and torch.all(env.goal_distance() > 0.03)
+    assert not env.pick_success.any()  # held, but 4 cm from the goal: no success
+    for _ in range(40):
+        env.step(_ee_action_towards(env, env.goal_pos, -1.0))  # the held cube sits at the grip site
+    assert torch.all(env.goal_distance() < env.cfg.rewards.goal_tolerance)
+    assert env.pick_success.all() and torch.all(env.time_to_pick > 195)
+    env.reset()  # the outcome reaches the evaluation before the reset clears it
+    assert env.extras["final"]["pick_success"].all() and not env.pick_success.any()
+
+
+def test_one_training_iteration(tmp_path):
+    from grasp_gym.registry import task_registry
+    from grasp_gym.rl.run_folder import new_run_dir
+
+    env_cfg, train_cfg = task_registry.get_cfgs(TASK)
+    env_cfg.env.num_envs, env_cfg.env.episode_length_s = 4, 0.3
+    env = task_registry.make_env(TASK, env_cfg, "cpu")
+    runner = task_registry.make_runner(env, train_cfg, new_run_dir(str(tmp_path)), "cpu")
+    runner.learn(num_learning_iterations=1)
+    (run,) = tmp_path.iterdir()
+    assert (run / "model_0.pt").is_file() and train_cfg.runner.experiment_name == TASK
