@@ -53,6 +53,12 @@ PLAY_PARAMETERS = [
         "metavar": "FORMATS",
         "help": f"export the actor into exported/<checkpoint>/ (comma list, default {DEFAULT_FORMATS})",
     },
+    {
+        "name": "--nir_readout",
+        "choices": ["li", "lif"],
+        "default": "li",
+        "help": "--export nir: the readout as NIR's LI, or as a LIF that never spikes (targets without LI)",
+    },
     {"name": "--no_progress", "action": "store_true", "default": False, "help": "no progress bars"},
     {
         "name": "--curve",
@@ -172,7 +178,8 @@ def play(args) -> dict | None:
     policy = runner.get_inference_policy(device=env.device)
 
     if formats:
-        for name, written in export_policy(runner, outputs["export"], formats).items():
+        options = {"nir": {"readout_node": args.nir_readout}}
+        for name, written in export_policy(runner, outputs["export"], formats, options).items():
             print(f"[play] exported {name}: {written}")
 
     result = None

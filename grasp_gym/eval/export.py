@@ -32,15 +32,16 @@ def _export_onnx(runner, out_dir: str) -> str:
     return path
 
 
-def _export_nir(runner, out_dir: str) -> str:
-    """NIR graph of the spiking actor (policy.nir), for neuromorphic toolchains; needs the 'nir' extra."""
+def _export_nir(runner, out_dir: str, readout_node: str = "li") -> str:
+    """NIR graph of the spiking actor (policy.nir; policy_lif.nir with readout_node="lif", for targets without LI
+    nodes), for neuromorphic toolchains; needs the 'nir' extra."""
     from grasp_gym.modules.nir_export import export_runner_nir
 
-    return export_runner_nir(runner, out_dir)
+    return export_runner_nir(runner, out_dir, readout_node=readout_node)
 
 
-# Extension point: format name -> fn(runner, out_dir) -> written path. A new format is one entry here (or
-# register_exporter at import time); --export then accepts it and the error message lists it.
+# Extension point: format name -> fn(runner, out_dir, **options) -> written path. A new format is one entry here
+# (or register_exporter at import time); --export then accepts it and the error message lists it.
 EXPORTERS: dict[str, Callable] = {"jit": _export_jit, "onnx": _export_onnx, "nir": _export_nir}
 
 
@@ -60,7 +61,11 @@ def parse_formats(text: str | None) -> list[str]:
     return list(dict.fromkeys(names))  # keep order, drop repeats
 
 
-def export_policy(runner, out_dir: str, formats: list[str]) -> dict[str, str]:
-    """Write the runner's actor in each format into out_dir; returns format -> path."""
+def export_policy(runner, out_dir: str, formats: list[str], options: dict | None = None) -> dict[str, str]:
+    """Write the runner's actor in each format into out_dir (options: format -> keyword arguments of its exporter,
+    e.g. {"nir": {"readout_node": "lif"}}); returns format -> path."""
     os.makedirs(out_dir, exist_ok=True)
-    return {name: EXPORTERS[name](runner, out_dir) for name in parse_formats(",".join(formats))}
+    options = options or {}
+    return {
+        name: EXPORTERS[name](runner, out_dir, **options.get(name, {})) for name in parse_formats(",".join(formats))
+    }

@@ -87,11 +87,23 @@ def check_nir_exportable(model: nn.Module) -> None:
     _output_rows(model)
 
 
+READOUT_NODES = ("li", "lif")
+
+
+def unreachable_threshold(w_out: np.ndarray, b_out: np.ndarray, resistance: float) -> float:
+    """A LIF threshold the readout's membrane can never reach: its input I = W s + b with spikes s in {0, 1} is at
+    most max_j (sum_k |W_jk| + |b_j|) in size, and v <- v + lam (r I - v) with 0 < lam <= 1 keeps |v| <= r max|I|
+    from v = 0; ten times that bound, plus one."""
+    bound = float(resistance) * float((np.abs(w_out).sum(axis=1) + np.abs(b_out)).max())
+    return 10.0 * bound + 1.0
+
+
 def export_nir(
     model: nn.Module,
     path: str | os.PathLike,
     dt: float = DEFAULT_DT,
     mean_as_integrator: bool = False,
+    readout_node: str = "li",
     verbose: bool = True,
 ):
     """Write `model` (grasp_gym SpikingModel) as a NIR graph to `path` and return the nir.NIRGraph.
@@ -99,11 +111,21 @@ def export_nir(
     dt: SNN timestep in seconds (τ = dt/λ). mean_as_integrator: for readout='mean', append a NIR integrator
     I(r = 1/(T_snn·dt)) after the LI layer, so the Output at step T_snn *is* the mean (exact under forward
     Euler); otherwise the Output is the LI state and the metadata says to average it over the T_snn steps.
+    readout_node: "li" (NIR's leaky integrator), or "lif" for targets without LI (Loihi, SpiNNaker2): the same
+    neuron as a LIF whose threshold it can never reach (unreachable_threshold), so it never spikes or resets and
+    its membrane is exactly the LI state; the action is then read from that membrane (the metadata says how).
     """
     nir = _require_nir()
     check_nir_exportable(model)
     if not dt > 0:
         raise ValueError(f"dt must be > 0, got {dt}.")
+    if readout_node not in READOUT_NODES:
+        raise ValueError(f"readout_node must be one of {', '.join(READOUT_NODES)}, got {readout_node!r}")
+    if readout_node == "lif" and mean_as_integrator:
+        raise NIRExportError(
+            "mean_as_integrator integrates the readout's output, which a LIF readout keeps at 0 "
+            "spikes: read its membrane instead (readout_node='lif' without mean_as_integrator)."
+        )
     net = model.mlp
     lif = net.lif
     rows, output_kind = _output_rows(model)
@@ -132,6 +154,15 @@ def export_nir(
         "fc_out": nir.Affine(weight=w_out, bias=b_out),
         "li": nir.LI(tau=full(n_out, dt / lam), r=full(n_out, R), v_leak=full(n_out, 0.0)),
     }
+    if readout_node == "lif":
+        threshold = unreachable_threshold(w_out, b_out, R)
+        nodes["li"] = nir.LIF(
+            tau=full(n_out, dt / lam),
+            r=full(n_out, R),
+            v_leak=full(n_out, 0.0),
+            v_threshold=full(n_out, threshold),
+            v_reset=full(n_out, 0.0),
+        )
     chain = list(nodes)
     use_integrator = net.mean_readout and mean_as_integrator
     if use_integrator:
@@ -142,7 +173,14 @@ def export_nir(
     chain.append("output")
     edges = list(zip(chain[:-1], chain[1:]))
 
-    if not net.mean_readout:
+    if readout_node == "lif":
+        which = "its mean over the T_snn steps" if net.mean_readout else "its value at step T_snn"
+        readout = "mean" if net.mean_readout else "last"
+        rule = (
+            f"the membrane potential v of node 'li' (a LIF with v_threshold {threshold:.6g}, which v never "
+            f"reaches: it never spikes, so v is the LI state), {which}; the Output carries its spikes (none)"
+        )
+    elif not net.mean_readout:
         readout, rule = "last", "the Output at step T_snn (the LI state u[T_snn])"
     elif use_integrator:
         readout, rule = "mean", "the Output at step T_snn (the integrator, = mean over the T_snn LI states)"
@@ -155,7 +193,8 @@ def export_nir(
         "lam": float(lam),
         "readout": readout,
         "readout_rule": f"action = {rule}",
-        "readout_in_graph": bool(use_integrator or not net.mean_readout),
+        "readout_in_graph": bool(readout_node == "li" and (use_integrator or not net.mean_readout)),
+        "readout_node": readout_node,
         "output": output_kind,
         "simulation": (
             "per decision: reset every state (LIF v, LI u, integrator) to 0, hold the input constant for T_snn "
@@ -180,8 +219,9 @@ def export_nir(
     return graph
 
 
-def export_runner_nir(runner, out_dir: str) -> str:
-    """Exporter for grasp_gym.eval.export (fn(runner, out_dir) -> path): <out_dir>/policy.nir of the actor."""
-    path = os.path.join(out_dir, "policy.nir")
-    export_nir(runner.alg.get_policy(), path)
+def export_runner_nir(runner, out_dir: str, readout_node: str = "li") -> str:
+    """Exporter for grasp_gym.eval.export (fn(runner, out_dir) -> path): <out_dir>/policy.nir of the actor
+    (policy_lif.nir with readout_node='lif')."""
+    path = os.path.join(out_dir, "policy.nir" if readout_node == "li" else f"policy_{readout_node}.nir")
+    export_nir(runner.alg.get_policy(), path, readout_node=readout_node)
     return path

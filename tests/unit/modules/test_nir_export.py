@@ -200,3 +200,26 @@ def test_play_export_formats_include_nir(tmp_path):
 
     assert parse_formats("jit,nir") == ["jit", "nir"]
     assert EXPORTERS["nir"].__name__ == "_export_nir"
+
+
+@pytest.mark.parametrize("readout", ["mean", "last"])
+def test_a_lif_readout_is_the_li_export_for_targets_without_li(tmp_path, readout):
+    """readout_node='lif': the readout a LIF that never spikes; its membrane is the LI state step by step, so the
+    actions read from it equal the LI export's and the trained model's."""
+    model, obs = _model(readout=readout, lam=0.3, resistance=1.5, v_threshold=0.8, snn_timesteps=6)
+    export_nir(model, tmp_path / "li.nir", verbose=False)
+    export_nir(model, tmp_path / "lif.nir", readout_node="lif", verbose=False)
+    li, lif = nir.read(tmp_path / "li.nir"), nir.read(tmp_path / "lif.nir")
+    assert isinstance(lif.nodes["li"], nir.LIF) and lif.metadata["readout_node"] == "lif"
+    x = obs["policy"].double().numpy()
+    li_traces = simulate_nir(li, x, 6, 1e-3)
+    lif_traces = simulate_nir(lif, x, 6, 1e-3)
+    assert not lif_traces["li"].any()  # no spike ever
+    # the threshold is out of reach: ten times the largest membrane the readout can have, which it stays under
+    assert np.abs(lif_traces["li.v"]).max() * 10 < lif.nodes["li"].v_threshold[0]
+    np.testing.assert_array_equal(lif_traces["li.v"], li_traces["li"])  # the same numbers, not just close
+    membrane = lif_traces["li.v"].mean(0) if readout == "mean" else lif_traces["li.v"][-1]
+    with torch.no_grad():
+        np.testing.assert_allclose(membrane, model(obs).numpy(), atol=1e-5, rtol=0)
+    with pytest.raises(NIRExportError, match="mean_as_integrator integrates the readout's output"):
+        export_nir(model, tmp_path / "x.nir", readout_node="lif", mean_as_integrator=True, verbose=False)

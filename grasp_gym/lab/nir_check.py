@@ -1,0 +1,65 @@
+"""Our exported NIR policy run by an outside library (snnTorch) against the policy itself: the action difference on
+recorded observations, and the closed-loop success of both on the same episodes."""
+
+from __future__ import annotations
+
+import os
+
+import torch
+
+from grasp_gym.eval.evaluation import evaluate_policy
+from grasp_gym.eval.snntorch_policy import SNNTORCH_DT, SnnTorchPolicy
+from grasp_gym.modules.nir_export import export_nir
+
+
+def record_observations(env, policy, count: int) -> torch.Tensor:
+    """At least `count` actor observations ("policy" group) visited by the policy on env, [count, N0]."""
+    rows, total = [], 0
+    with torch.inference_mode():
+        obs = env.reset()
+        while total < count:
+            rows.append(obs["policy"].clone())
+            total += rows[-1].shape[0]
+            obs, _, _, _ = env.step(policy(obs))
+    return torch.cat(rows)[:count]
+
+
+def action_difference(model, outside, observations: torch.Tensor, batch: int = 1024) -> dict:
+    """Largest and mean |a_ours - a_outside| over the observations (our model's deterministic actions)."""
+    diffs = []
+    with torch.no_grad():
+        for start in range(0, observations.shape[0], batch):
+            x = observations[start : start + batch]
+            obs = {"policy": x}
+            ours = model.mlp(model.obs_normalizer(x))  # the deterministic mean of the Gaussian actor
+            diffs.append((ours - outside(obs)).abs())
+    d = torch.cat(diffs)
+    return {
+        "observations": int(observations.shape[0]),
+        "max_abs_action_diff": float(d.max()),
+        "mean_abs_action_diff": float(d.mean()),
+    }
+
+
+def export_for_snntorch(model, out_dir: str) -> str:
+    """The actor as a NIR file snnTorch can run as it is: LIF readout, dt = snnTorch's step."""
+    path = os.path.join(out_dir, "policy_lif_snntorch_dt.nir")
+    export_nir(model, path, dt=SNNTORCH_DT, readout_node="lif", verbose=False)
+    return path
+
+
+def closed_loop(env, runner, model, out_dir: str, observations: int, episodes: int, seed: int) -> dict:
+    """Export, load with snnTorch, compare on `observations` recorded observations and on `episodes` episodes
+    (the same ones for both policies: the torch RNG is seeded before each evaluation)."""
+    path = export_for_snntorch(model, out_dir)
+    outside = SnnTorchPolicy(path, obs_groups=model.obs_groups, device=env.device)
+    ours = runner.get_inference_policy(device=env.device)
+    torch.manual_seed(seed)
+    recorded = record_observations(env, ours, observations)
+    result = {"nir_file": path, **action_difference(model, outside, recorded)}
+    for name, policy in (("ours", ours), ("snntorch", outside)):
+        torch.manual_seed(seed)
+        run = evaluate_policy(env, policy, episodes, progress=False)
+        result[name] = {k: run[k] for k in run if k.endswith(("_rate", "_ci", "_successes")) or k == "episodes"}
+    result["grasp_rate_diff_points"] = 100.0 * (result["snntorch"]["grasp_rate"] - result["ours"]["grasp_rate"])
+    return result
