@@ -1,6 +1,7 @@
 """Helpers shared by the tests: small CPU envs of the registered tasks, scripted states, script runs."""
 
 import os
+import re
 import subprocess
 import sys
 
@@ -70,3 +71,30 @@ def load_ckpt(path):
     import torch
 
     return torch.load(path, weights_only=True, map_location="cpu")
+
+
+# ------------------------------------------------------------------------------ docs/new_task.md, for its two tests
+DOC = os.path.join(GRASP_GYM_ROOT_DIR, "docs", "new_task.md")
+WALKTHROUGH_TASK = "franka_reach_snn"  # the example task docs/new_task.md builds
+SOURCES = [
+    os.path.join(GRASP_GYM_ROOT_DIR, "grasp_gym", "envs", *p)
+    for p in [("franka", "franka_reach.py"), ("franka", "franka_reach_config.py"), ("__init__.py",)]
+]
+
+
+def read(path):
+    """The text of a file."""
+    with open(path) as f:
+        return f.read()
+
+
+def blocks_by_file(text):
+    """The fenced ```python blocks of the walk-through grouped by the `File: <path>` line before them, in order."""
+    out, current = {}, None
+    for marker, block in re.findall(r"^File: `([^`]+)`$|^```python\n(.*?)^```", text, flags=re.S | re.M):
+        if marker:
+            current = marker
+        else:
+            assert current is not None, f"a python block before any File: line:\n{block}"
+            out.setdefault(current, []).append(block)
+    return out

@@ -5,7 +5,8 @@ import shutil
 import subprocess
 import sys
 
-from walkthrough import DOC, SOURCES, TASK, blocks_by_file, read
+from helpers import DOC, SOURCES, blocks_by_file, read
+from helpers import WALKTHROUGH_TASK as TASK
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
 

@@ -17,11 +17,17 @@ def renderer_and_env():
 
 def test_the_goal_marker_is_drawn_in_its_world_only(renderer_and_env):
     renderer, env = renderer_and_env
-    plain = renderer.render(env.sim.qpos).astype(float)
     markers = env.render_markers((0, 1))
     assert [m[0] for m in markers] == [0, 1] and np.allclose(markers[1][1], env.goal_pos[1])
-    with_goal = renderer.render(env.sim.qpos, [m for m in markers if m[0] == 0]).astype(float)
-    changed = np.abs(with_goal - plain).sum(axis=2) > 30
-    left, right = changed[:, :160], changed[:, 160:]  # the two worlds side by side
-    assert left.sum() > 3 and right.sum() == 0
-    assert (with_goal - plain)[changed][:, 1].mean() > 0  # greener where it is drawn
+    assert markers[0][2] == env.cfg.viewer.goal_marker_radius
+    plain = renderer.render(env.sim.qpos).astype(float)
+    # world 0's goal as a large opaque green sphere, so the check does not hinge on a few pixels of shading
+    big = [(0, markers[0][1], 0.06, (0.0, 1.0, 0.0, 1.0))]
+    with_goal = renderer.render(env.sim.qpos, big).astype(float)
+
+    def green(frame):
+        return (frame[..., 1] > frame[..., 0] + 40) & (frame[..., 1] > frame[..., 2] + 40)
+
+    new_green = green(with_goal) & ~green(plain)  # the sphere (its shadow on the table changes other pixels too)
+    assert new_green[:, :160].sum() > 20  # drawn into world 0, the left half of the tiled frame
+    assert not (np.abs(with_goal - plain)[:, 160:] > 0).any()  # world 1 is untouched
