@@ -1,5 +1,5 @@
-"""Our NIR export run closed-loop by snnTorch: the largest action difference against our policy on recorded
-observations, and both policies' grasp success on the same episodes (needs the 'snntorch' extra).
+"""Our NIR export run closed-loop by snnTorch, and the int8-weight policy: the largest action differences against
+our policy on recorded observations, and the grasp success of all three on the same episodes (extra 'snntorch').
 
     python scripts/nir_closed_loop.py                       # the three pretrained SNN + CRL policies
     python scripts/nir_closed_loop.py --checkpoint_path FILE [FILE ...] [--episodes 1000] [--observations 10000]
@@ -71,9 +71,10 @@ def run(args) -> int:
         }
         results.append(result)
         print(
-            f"[nir] {checkpoint}: max |action diff| {result['max_abs_action_diff']:.2e} over "
-            f"{result['observations']} observations; grasp {100 * result['ours']['grasp_rate']:.1f} % (ours) vs "
-            f"{100 * result['snntorch']['grasp_rate']:.1f} % (snnTorch) over {args.episodes} episodes",
+            f"[nir] {checkpoint}: max |action diff| snnTorch {result['max_abs_action_diff']:.2e}, int8 "
+            f"{result['int8_max_abs_action_diff']:.2e} over {result['observations']} observations; grasp "
+            f"{100 * result['ours']['grasp_rate']:.1f} % (ours) / {100 * result['snntorch']['grasp_rate']:.1f} % "
+            f"(snnTorch) / {100 * result['int8']['grasp_rate']:.1f} % (int8) over {args.episodes} episodes",
             flush=True,
         )
     os.makedirs(out_dir, exist_ok=True)

@@ -59,6 +59,12 @@ PLAY_PARAMETERS = [
         "default": "li",
         "help": "--export nir: the readout as NIR's LI, or as a LIF that never spikes (targets without LI)",
     },
+    {
+        "name": "--quantize",
+        "choices": ["int8"],
+        "default": None,
+        "help": "play and export the actor with per-layer symmetric int8 weights (outputs named <checkpoint>_int8)",
+    },
     {"name": "--no_progress", "action": "store_true", "default": False, "help": "no progress bars"},
     {
         "name": "--curve",
@@ -153,7 +159,7 @@ def play(args) -> dict | None:
     episodes_given, num_envs_given = args.episodes is not None, args.num_envs is not None
     env_cfg, train_cfg = cli.configs_for(args)
     path = cli.checkpoint_to_load(args, train_cfg)
-    stem = os.path.splitext(os.path.basename(path))[0]
+    stem = os.path.splitext(os.path.basename(path))[0] + (f"_{args.quantize}" if args.quantize else "")
     on_cpu = str(args.sim_device).startswith("cpu")
     if not episodes_given:  # one episode per env on the CPU (under a minute), else PLAY_EPISODES
         args.episodes = env_cfg.env.num_envs if on_cpu else PLAY_EPISODES
@@ -175,10 +181,22 @@ def play(args) -> dict | None:
     runner = task_registry.make_runner(env, train_cfg, None, args.rl_device)
     print(f"[play] {args.task}: loading {path}")
     runner.load(path, map_location=str(args.rl_device))
+    if args.quantize:
+        from grasp_gym.modules.quantize import quantize_
+
+        report = quantize_(runner.alg.get_policy(), bits=8)
+        print(
+            f"[play] {args.quantize} weights: "
+            + ", ".join(
+                f"{name} scale {r['scale']:.3g} (largest change {r['max_weight_error']:.2g})"
+                for name, r in report.items()
+                if name != "bits"
+            )
+        )
     policy = runner.get_inference_policy(device=env.device)
 
     if formats:
-        options = {"nir": {"readout_node": args.nir_readout}}
+        options = {"nir": {"readout_node": args.nir_readout, "weight_bits": 8 if args.quantize else None}}
         for name, written in export_policy(runner, outputs["export"], formats, options).items():
             print(f"[play] exported {name}: {written}")
 

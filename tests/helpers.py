@@ -1,9 +1,13 @@
 """Helpers shared by the tests: small CPU envs of the registered tasks, scripted states, script runs."""
 
+from __future__ import annotations
+
 import os
 import re
 import subprocess
 import sys
+
+import numpy as np
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
 
@@ -98,3 +102,66 @@ def blocks_by_file(text):
             assert current is not None, f"a python block before any File: line:\n{block}"
             out.setdefault(current, []).append(block)
     return out
+
+
+# ------------------------------------------------------------------------------ a NIR interpreter, for the NIR tests
+def nir_chain(graph) -> list[str]:
+    """Node names from 'input' along the edges (nir.read returns nodes sorted by name)."""
+    succ = dict(graph.edges)
+    names = ["input"]
+    while names[-1] in succ:
+        names.append(succ[names[-1]])
+    return names
+
+
+def simulate_nir(graph, x: np.ndarray, steps: int, dt: float) -> dict[str, np.ndarray]:
+    """Independent interpreter from NIR's published equations, forward Euler at dt; returns per-node traces [T, B, n].
+
+    LIF/LI: tau dv/dt = (v_leak − v) + r I  →  v += dt/tau (v_leak − v + r I); LIF spikes z = (v > v_threshold),
+    then v = v_reset where z. I: dv/dt = r I → v += dt r I. Affine: W x + b. Nodes run in edge order each step
+    (a chain, no delays); all states start at 0. Also records the LIF pre-reset membrane as '<name>.v'.
+    """
+    import nir
+
+    chain = nir_chain(graph)
+    state = {n: 0.0 for n in chain}
+    trace = {n: [] for n in chain}
+    pre = {}
+    for _ in range(steps):
+        y = None
+        for name in chain:
+            node = graph.nodes[name]
+            if isinstance(node, nir.Input):
+                y = x
+            elif isinstance(node, nir.Affine):
+                y = y @ node.weight.astype(np.float64).T + node.bias
+            elif isinstance(node, (nir.LIF, nir.LI)):
+                v = state[name] + dt / node.tau * (node.v_leak - state[name] + node.r * y)
+                if isinstance(node, nir.LIF):
+                    pre.setdefault(name + ".v", []).append(v)
+                    z = (v > node.v_threshold).astype(np.float64)
+                    v = np.where(z > 0, node.v_reset, v)
+                    y = z
+                else:
+                    y = v
+                state[name] = v
+            elif isinstance(node, nir.I):
+                state[name] = state[name] + dt * node.r * y
+                y = state[name]
+            elif isinstance(node, nir.Output):
+                pass
+            else:
+                raise AssertionError(f"unexpected node {type(node).__name__}")
+            trace[name].append(y)
+    out = {n: np.stack(v) for n, v in trace.items()}
+    out.update({n: np.stack(v) for n, v in pre.items()})
+    return out
+
+
+def nir_actions(graph, obs) -> tuple[np.ndarray, dict]:
+    """Run the graph for T_snn steps and apply the readout rule from its metadata."""
+    meta = graph.metadata
+    traces = simulate_nir(graph, obs.double().numpy(), int(meta["T_snn"]), float(meta["dt"]))
+    out = traces["output"]
+    actions = out.mean(0) if meta["readout"] == "mean" and not meta["readout_in_graph"] else out[-1]
+    return actions, traces

@@ -32,12 +32,12 @@ def _export_onnx(runner, out_dir: str) -> str:
     return path
 
 
-def _export_nir(runner, out_dir: str, readout_node: str = "li") -> str:
+def _export_nir(runner, out_dir: str, readout_node: str = "li", weight_bits: int | None = None) -> str:
     """NIR graph of the spiking actor (policy.nir; policy_lif.nir with readout_node="lif", for targets without LI
-    nodes), for neuromorphic toolchains; needs the 'nir' extra."""
+    nodes; integer weights with weight_bits), for neuromorphic toolchains; needs the 'nir' extra."""
     from grasp_gym.modules.nir_export import export_runner_nir
 
-    return export_runner_nir(runner, out_dir, readout_node=readout_node)
+    return export_runner_nir(runner, out_dir, readout_node=readout_node, weight_bits=weight_bits)
 
 
 # Extension point: format name -> fn(runner, out_dir, **options) -> written path. A new format is one entry here

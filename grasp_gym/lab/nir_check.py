@@ -1,5 +1,6 @@
-"""Our exported NIR policy run by an outside library (snnTorch) against the policy itself: the action difference on
-recorded observations, and the closed-loop success of both on the same episodes."""
+"""Our exported NIR policy run by an outside library (snnTorch), and its int8-weight variant, against the policy
+itself: the action differences on recorded observations, and the closed-loop success of all three on the same
+episodes."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import torch
 from grasp_gym.eval.evaluation import evaluate_policy
 from grasp_gym.eval.snntorch_policy import SNNTORCH_DT, SnnTorchPolicy
 from grasp_gym.modules.nir_export import export_nir
+from grasp_gym.modules.quantize import quantized_copy
 
 
 def record_observations(env, policy, count: int) -> torch.Tensor:
@@ -56,10 +58,22 @@ def closed_loop(env, runner, model, out_dir: str, observations: int, episodes: i
     ours = runner.get_inference_policy(device=env.device)
     torch.manual_seed(seed)
     recorded = record_observations(env, ours, observations)
-    result = {"nir_file": path, **action_difference(model, outside, recorded)}
-    for name, policy in (("ours", ours), ("snntorch", outside)):
+    int8, report = quantized_copy(model, bits=8)
+    result = {
+        "nir_file": path,
+        **action_difference(model, outside, recorded),
+        "int8_weights": report,
+        "int8_max_abs_action_diff": action_difference(model, int8_as_outside(int8), recorded)["max_abs_action_diff"],
+    }
+    for name, policy in (("ours", ours), ("snntorch", outside), ("int8", int8)):
         torch.manual_seed(seed)
         run = evaluate_policy(env, policy, episodes, progress=False)
         result[name] = {k: run[k] for k in run if k.endswith(("_rate", "_ci", "_successes")) or k == "episodes"}
-    result["grasp_rate_diff_points"] = 100.0 * (result["snntorch"]["grasp_rate"] - result["ours"]["grasp_rate"])
+    for name in ("snntorch", "int8"):
+        result[f"{name}_grasp_diff_points"] = 100.0 * (result[name]["grasp_rate"] - result["ours"]["grasp_rate"])
     return result
+
+
+def int8_as_outside(int8_model):
+    """The int8 copy called like an outside policy (a dict of raw actor observations -> actions)."""
+    return lambda obs: int8_model.mlp(int8_model.obs_normalizer(obs["policy"]))

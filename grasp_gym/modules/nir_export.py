@@ -67,6 +67,16 @@ def _output_rows(model: nn.Module) -> tuple[slice, str]:
     )
 
 
+def _layer(layer: nn.Linear, resistance: float, weight_bits: int | None) -> tuple:
+    """(weight, bias, r of the neurons it drives) of a Linear layer: float, or integers with the scale in r."""
+    if weight_bits is None:
+        return _np(layer.weight), _np(layer.bias), float(resistance)
+    from grasp_gym.modules.quantize import symmetric_quantize
+
+    w_q, b_q, scale = symmetric_quantize(layer.weight, layer.bias, weight_bits)
+    return _np(w_q), _np(b_q), float(resistance) * scale
+
+
 def check_nir_exportable(model: nn.Module) -> None:
     """Raise NIRExportError (or TypeError) with the reason if export_nir cannot represent `model` exactly."""
     from grasp_gym.modules.network import SpikingNetwork
@@ -104,6 +114,7 @@ def export_nir(
     dt: float = DEFAULT_DT,
     mean_as_integrator: bool = False,
     readout_node: str = "li",
+    weight_bits: int | None = None,
     verbose: bool = True,
 ):
     """Write `model` (grasp_gym SpikingModel) as a NIR graph to `path` and return the nir.NIRGraph.
@@ -114,6 +125,8 @@ def export_nir(
     readout_node: "li" (NIR's leaky integrator), or "lif" for targets without LI (Loihi, SpiNNaker2): the same
     neuron as a LIF whose threshold it can never reach (unreachable_threshold), so it never spikes or resets and
     its membrane is exactly the LI state; the action is then read from that membrane (the metadata says how).
+    weight_bits: store fc_in and fc_out as integers of that many bits (modules/quantize.py) with each layer's scale
+    moved into the next neurons' r, so the graph computes the quantized network exactly (None: float weights).
     """
     nir = _require_nir()
     check_nir_exportable(model)
@@ -131,7 +144,9 @@ def export_nir(
     rows, output_kind = _output_rows(model)
     T, lam, R, v_th = net.timesteps, lif.lam, lif.resistance, lif.v_threshold
     n_in, n_hidden = net.input_dim, net.hidden_dim
-    w_out, b_out = _np(net.fc_out.weight)[rows], _np(net.fc_out.bias)[rows]
+    w_in, b_in, r_in = _layer(net.fc_in, R, weight_bits)
+    w_out, b_out, r_out = _layer(net.fc_out, R, weight_bits)
+    w_out, b_out = w_out[rows], b_out[rows]
     n_out = w_out.shape[0]
 
     def full(n: int, value: float) -> np.ndarray:
@@ -142,23 +157,23 @@ def export_nir(
     nodes = {
         "input": nir.Input(input_type=np.array([n_in])),
         "obs_norm": nir.Affine(weight=norm_w, bias=norm_b),
-        "fc_in": nir.Affine(weight=_np(net.fc_in.weight), bias=_np(net.fc_in.bias)),
+        "fc_in": nir.Affine(weight=w_in, bias=b_in),
         # λ = dt/τ; hard reset v ← 0; v_leak = 0 (our leak pulls towards 0)
         "lif": nir.LIF(
             tau=full(n_hidden, dt / lam),
-            r=full(n_hidden, R),
+            r=full(n_hidden, r_in),
             v_leak=full(n_hidden, 0.0),
             v_threshold=full(n_hidden, v_th),
             v_reset=full(n_hidden, 0.0),
         ),
         "fc_out": nir.Affine(weight=w_out, bias=b_out),
-        "li": nir.LI(tau=full(n_out, dt / lam), r=full(n_out, R), v_leak=full(n_out, 0.0)),
+        "li": nir.LI(tau=full(n_out, dt / lam), r=full(n_out, r_out), v_leak=full(n_out, 0.0)),
     }
     if readout_node == "lif":
-        threshold = unreachable_threshold(w_out, b_out, R)
+        threshold = unreachable_threshold(w_out, b_out, r_out)
         nodes["li"] = nir.LIF(
             tau=full(n_out, dt / lam),
-            r=full(n_out, R),
+            r=full(n_out, r_out),
             v_leak=full(n_out, 0.0),
             v_threshold=full(n_out, threshold),
             v_reset=full(n_out, 0.0),
@@ -195,6 +210,12 @@ def export_nir(
         "readout_rule": f"action = {rule}",
         "readout_in_graph": bool(readout_node == "li" and (use_integrator or not net.mean_readout)),
         "readout_node": readout_node,
+        "weights": (
+            "float32"
+            if weight_bits is None
+            else f"fc_in and fc_out hold integers of {weight_bits} bits (symmetric, one scale per layer); each scale "
+            "is folded into the r of the neurons they drive"
+        ),
         "output": output_kind,
         "simulation": (
             "per decision: reset every state (LIF v, LI u, integrator) to 0, hold the input constant for T_snn "
@@ -209,6 +230,8 @@ def export_nir(
         f"({n_in} values), normalized inside the graph (obs_norm)",
         "action_clipping": "none in the policy (the environment clips actions, as for the JIT/ONNX exports)",
     }
+    if weight_bits is not None:
+        metadata["weight_bits"] = int(weight_bits)  # HDF5 stores no None: the key is there for integer weights only
     graph = nir.NIRGraph(nodes=nodes, edges=edges, metadata=metadata)
     path = os.fspath(path)
     if os.path.dirname(path):
@@ -219,9 +242,9 @@ def export_nir(
     return graph
 
 
-def export_runner_nir(runner, out_dir: str, readout_node: str = "li") -> str:
+def export_runner_nir(runner, out_dir: str, readout_node: str = "li", weight_bits: int | None = None) -> str:
     """Exporter for grasp_gym.eval.export (fn(runner, out_dir) -> path): <out_dir>/policy.nir of the actor
-    (policy_lif.nir with readout_node='lif')."""
+    (policy_lif.nir with readout_node='lif'; integer weights with weight_bits)."""
     path = os.path.join(out_dir, "policy.nir" if readout_node == "li" else f"policy_{readout_node}.nir")
-    export_nir(runner.alg.get_policy(), path, readout_node=readout_node)
+    export_nir(runner.alg.get_policy(), path, readout_node=readout_node, weight_bits=weight_bits)
     return path

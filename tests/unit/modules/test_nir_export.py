@@ -6,6 +6,7 @@ import types
 import numpy as np
 import pytest
 import torch
+from helpers import nir_actions, nir_chain, simulate_nir
 from rsl_rl.models import MLPModel
 from tensordict import TensorDict
 
@@ -41,66 +42,6 @@ def _model(dist: str | None = "GaussianDistribution", **kwargs) -> tuple[Spiking
     return model, obs
 
 
-def _chain(graph) -> list[str]:
-    """Node names from 'input' along the edges (nir.read returns nodes sorted by name)."""
-    succ = dict(graph.edges)
-    names = ["input"]
-    while names[-1] in succ:
-        names.append(succ[names[-1]])
-    return names
-
-
-def simulate_nir(graph, x: np.ndarray, steps: int, dt: float) -> dict[str, np.ndarray]:
-    """Independent interpreter from NIR's published equations, forward Euler at dt; returns per-node traces [T, B, n].
-
-    LIF/LI: tau dv/dt = (v_leak − v) + r I  →  v += dt/tau (v_leak − v + r I); LIF spikes z = (v > v_threshold),
-    then v = v_reset where z. I: dv/dt = r I → v += dt r I. Affine: W x + b. Nodes run in edge order each step
-    (a chain, no delays); all states start at 0. Also records the LIF pre-reset membrane as '<name>.v'.
-    """
-    chain = _chain(graph)
-    state = {n: 0.0 for n in chain}
-    trace = {n: [] for n in chain}
-    pre = {}
-    for _ in range(steps):
-        y = None
-        for name in chain:
-            node = graph.nodes[name]
-            if isinstance(node, nir.Input):
-                y = x
-            elif isinstance(node, nir.Affine):
-                y = y @ node.weight.astype(np.float64).T + node.bias
-            elif isinstance(node, (nir.LIF, nir.LI)):
-                v = state[name] + dt / node.tau * (node.v_leak - state[name] + node.r * y)
-                if isinstance(node, nir.LIF):
-                    pre.setdefault(name + ".v", []).append(v)
-                    z = (v > node.v_threshold).astype(np.float64)
-                    v = np.where(z > 0, node.v_reset, v)
-                    y = z
-                else:
-                    y = v
-                state[name] = v
-            elif isinstance(node, nir.I):
-                state[name] = state[name] + dt * node.r * y
-                y = state[name]
-            elif isinstance(node, nir.Output):
-                pass
-            else:
-                raise AssertionError(f"unexpected node {type(node).__name__}")
-            trace[name].append(y)
-    out = {n: np.stack(v) for n, v in trace.items()}
-    out.update({n: np.stack(v) for n, v in pre.items()})
-    return out
-
-
-def _nir_actions(graph, obs: torch.Tensor) -> tuple[np.ndarray, dict]:
-    """Run the graph for T_snn steps and apply the readout rule from its metadata."""
-    meta = graph.metadata
-    traces = simulate_nir(graph, obs.double().numpy(), int(meta["T_snn"]), float(meta["dt"]))
-    out = traces["output"]
-    actions = out.mean(0) if meta["readout"] == "mean" and not meta["readout_in_graph"] else out[-1]
-    return actions, traces
-
-
 @pytest.mark.parametrize(
     "readout,integrator,dist",
     [
@@ -115,7 +56,7 @@ def test_round_trip_matches_spikes_and_actions(tmp_path, readout, integrator, di
     path = tmp_path / "exported" / "policy.nir"
     export_nir(model, path, dt=1e-3, mean_as_integrator=integrator, verbose=False)
     graph = nir.read(path)
-    actions, traces = _nir_actions(graph, obs["policy"])
+    actions, traces = nir_actions(graph, obs["policy"])
     with torch.no_grad():
         spikes = model.mlp.hidden_spikes(model.obs_normalizer(obs["policy"])).numpy()
         expected = model(obs).numpy()
@@ -134,7 +75,7 @@ def test_file_node_types_parameters_and_metadata(tmp_path, capsys):
     assert path.exists()
     assert "readout: action = the mean over the T_snn steps" in capsys.readouterr().out  # one-line report
     graph = nir.read(path)
-    types_ = [type(graph.nodes[n]).__name__ for n in _chain(graph)]
+    types_ = [type(graph.nodes[n]).__name__ for n in nir_chain(graph)]
     assert types_ == ["Input", "Affine", "Affine", "LIF", "Affine", "LI", "Output"]
     lif, li, norm = graph.nodes["lif"], graph.nodes["li"], graph.nodes["obs_norm"]
     np.testing.assert_allclose(lif.tau, 2e-3 / 0.25)  # tau = dt/λ
@@ -155,10 +96,10 @@ def test_integrator_readout_node(tmp_path):
     graph = nir.read(
         export_runner_nir(types.SimpleNamespace(alg=types.SimpleNamespace(get_policy=lambda: model)), str(tmp_path))
     )
-    assert _chain(graph)[-2:] == ["li", "output"]  # default: no integrator node
+    assert nir_chain(graph)[-2:] == ["li", "output"]  # default: no integrator node
     export_nir(model, tmp_path / "m.nir", dt=1e-3, mean_as_integrator=True, verbose=False)
     graph = nir.read(tmp_path / "m.nir")
-    assert [type(graph.nodes[n]).__name__ for n in _chain(graph)][-3:] == ["LI", "I", "Output"]
+    assert [type(graph.nodes[n]).__name__ for n in nir_chain(graph)][-3:] == ["LI", "I", "Output"]
     np.testing.assert_allclose(graph.nodes["mean"].r, 1.0 / (4 * 1e-3), rtol=1e-6)
     assert graph.metadata["readout_in_graph"]
 
