@@ -14,6 +14,11 @@ import torch
 
 ALPHA_M_PJ = 4.6  # energy of one multiplication (pJ), the paper's value
 ALPHA_A_PJ = 0.9  # energy of one addition / accumulate (pJ), the paper's value
+# the same reading for 8-bit integers, from the table the paper's values match (Horowitz, ISSCC 2014, 45 nm:
+# 32-bit float add 0.9 pJ, multiply 3.7 pJ, so the paper's 4.6 is a multiply-accumulate; 8-bit int add 0.03 pJ,
+# multiply 0.2 pJ): a multiply-accumulate 0.23 pJ, an add 0.03 pJ
+ALPHA_M_INT8_PJ = 0.23
+ALPHA_A_INT8_PJ = 0.03
 PJ_PER_MJ = 1e9
 
 

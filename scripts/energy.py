@@ -4,6 +4,7 @@
   python scripts/energy.py --paper --json out.json
   python scripts/energy.py --task franka_grasp_snn [--load_run RUN] [--ann_task franka_grasp_ann --ann_load_run RUN]
                                                   # rates measured on our trained SNN and ANN, both conventions
+  python scripts/energy.py --task franka_grasp_snn --quantize int8   # both with int8 weights, int8 energies
 
 Modes are a mutually exclusive group; a mode is a function run_<mode>(args) -> dict registered in MODES, so a
 measuring mode (e.g. --task NAME [--load_run ...] on trained checkpoints) is added beside --paper.
@@ -45,8 +46,24 @@ def build_parser() -> argparse.ArgumentParser:
         default=8,
         help="SNN timesteps per decision for the SOP convention (assumed; the paper gives none)",
     )
-    p.add_argument("--alpha_m", type=float, default=E.ALPHA_M_PJ, help="energy of a multiplication (pJ)")
-    p.add_argument("--alpha_a", type=float, default=E.ALPHA_A_PJ, help="energy of an addition (pJ)")
+    p.add_argument(
+        "--quantize",
+        choices=["int8"],
+        default=None,
+        help="--task: measure both policies with int8 weights (modules/quantize.py), priced at int8 energies",
+    )
+    p.add_argument(
+        "--alpha_m",
+        type=float,
+        default=None,
+        help=f"energy of a multiplication in pJ (default {E.ALPHA_M_PJ}, with --quantize int8 {E.ALPHA_M_INT8_PJ})",
+    )
+    p.add_argument(
+        "--alpha_a",
+        type=float,
+        default=None,
+        help=f"energy of an addition in pJ (default {E.ALPHA_A_PJ}, with --quantize int8 {E.ALPHA_A_INT8_PJ})",
+    )
     p.add_argument("--json", metavar="PATH", default=None, help="also write the tables as JSON to PATH")
     p.add_argument(
         "--out",
@@ -110,12 +127,14 @@ def run_paper(args) -> dict:
 
 def run_task(args) -> dict:
     """Measure r, r_mem (SNN) and r_in, r_out (ANN) on rollouts of trained policies; print both tables and write
-    them as energy.md and energy.json beside the SNN checkpoint (or into --out)."""
+    them as energy.md and energy.json (energy_int8.* with --quantize int8) beside the SNN checkpoint (or into
+    --out)."""
     from grasp_gym.lab.energy_measure import checkpoint_of, measure_trained_pair
     from grasp_gym.paths import outputs_beside, refuse_existing
 
     folder = outputs_beside(checkpoint_of(args.task, args.load_run, args.checkpoint), args.out)
-    paths = [os.path.join(folder, name) for name in ("energy.md", "energy.json")]
+    stem = "energy_int8" if args.quantize else "energy"
+    paths = [os.path.join(folder, stem + ext) for ext in (".md", ".json")]
     refuse_existing(paths, args.force)  # before the roll-outs
     out, md = measure_trained_pair(args)
     print(md)
@@ -139,6 +158,13 @@ def main(argv=None) -> int:
     if mode is None:
         parser.print_usage(sys.stderr)
         return 2
+    if args.quantize and not args.task:
+        parser.error("--quantize needs --task: the paper's inputs have no weights to quantize")
+    int8 = args.quantize == "int8"
+    if args.alpha_m is None:
+        args.alpha_m = E.ALPHA_M_INT8_PJ if int8 else E.ALPHA_M_PJ
+    if args.alpha_a is None:
+        args.alpha_a = E.ALPHA_A_INT8_PJ if int8 else E.ALPHA_A_PJ
     if args.t_snn < 1:
         parser.error(f"--t_snn must be >= 1, got {args.t_snn}")
     for name in ("num_envs", "steps", "batch"):

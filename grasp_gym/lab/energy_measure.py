@@ -21,7 +21,9 @@ def checkpoint_of(task: str, load_run, checkpoint: int) -> str:
     return find_checkpoint(root, -1 if load_run is None else load_run, checkpoint)
 
 
-def _load_policy(task: str, load_run, checkpoint: int, num_envs: int | None, device: str, want_snn: bool):
+def _load_policy(
+    task: str, load_run, checkpoint: int, num_envs: int | None, device: str, want_snn: bool, quantize: str | None = None
+):
     """(env, actor, checkpoint path) of a task's trained run; clear errors for a missing or wrong checkpoint.
 
     num_envs None: the task's own (on the CPU its cpu_num_envs)."""
@@ -39,6 +41,10 @@ def _load_policy(task: str, load_run, checkpoint: int, num_envs: int | None, dev
     runner = task_registry.make_runner(env, train_cfg, None, device)
     runner.load(path, map_location=device)  # a checkpoint trained on a GPU, measured on the CPU
     actor = runner.alg.get_policy()
+    if quantize == "int8":
+        from grasp_gym.modules.quantize import quantize_
+
+        quantize_(actor, bits=8)
     if isinstance(actor, SpikingModel) != want_snn:
         kind = "a spiking (SNN)" if want_snn else "an ANN (MLPModel)"
         raise ValueError(f"{path} is not {kind} policy: its actor is {type(actor).__name__}")
@@ -111,13 +117,16 @@ def measure_trained_pair(args) -> tuple[dict, str]:
     ann_task = args.ann_task or args.task.replace("_snn", "_ann")
     if ann_task == args.task:
         raise ValueError(f"cannot derive the ANN task from '{args.task}': pass --ann_task")
-    snn_env, snn, snn_path = _load_policy(args.task, args.load_run, args.checkpoint, args.num_envs, device, True)
+    quantize = getattr(args, "quantize", None)
+    snn_env, snn, snn_path = _load_policy(
+        args.task, args.load_run, args.checkpoint, args.num_envs, device, True, quantize
+    )
     num_envs = snn_env.num_envs
     snn_rates = rollout_rates(snn_env, snn, args.steps)
     decisions = snn_env.max_episode_length
     sizes = (snn.obs_dim, snn.mlp.hidden_dim, snn_env.num_actions)
     del snn_env
-    ann_env, ann, ann_path = _load_policy(ann_task, args.ann_load_run, -1, num_envs, device, False)
+    ann_env, ann, ann_path = _load_policy(ann_task, args.ann_load_run, -1, num_envs, device, False, quantize)
     ann_rates = rollout_rates(ann_env, ann, args.steps)
     paper, sop = energy_rows(
         snn_rates, ann_rates, sizes, snn.mlp.timesteps, args.batch, decisions, args.alpha_m, args.alpha_a
@@ -129,7 +138,8 @@ def measure_trained_pair(args) -> tuple[dict, str]:
             f"Rates: SNN r = {snn_rates['r']:.3f} (fired at least once per decision), r per SNN step = "
             f"{snn_rates['r_step']:.3f}, r_mem = {snn_rates['r_mem']:.3f}; ANN r_in = {ann_rates['r_in']:.3f}, "
             f"r_out = {ann_rates['r_out']:.3f}. B = {args.batch}, T = {decisions} decisions, "
-            f"T_snn = {snn.mlp.timesteps}.",
+            f"T_snn = {snn.mlp.timesteps}. Weights: {'int8 (both policies)' if quantize else 'float32'}; "
+            f"alpha_m = {args.alpha_m:g} pJ, alpha_a = {args.alpha_a:g} pJ.",
             "",
             "### Paper convention",
             "",
@@ -147,6 +157,9 @@ def measure_trained_pair(args) -> tuple[dict, str]:
         "device": device,
         "num_envs": num_envs,
         "steps": args.steps,
+        "weights": quantize or "float32",
+        "alpha_m_pj": args.alpha_m,
+        "alpha_a_pj": args.alpha_a,
         "snn_rates": snn_rates,
         "ann_rates": ann_rates,
         "paper": E.energy_table_dict(paper),

@@ -1,10 +1,11 @@
 """Per-layer symmetric integer weights for the spiking network, as neuromorphic chips store them (8 bits: Xylo).
 
-Each Linear layer of the SNN (fc_in, fc_out) gets one scale s = max|W| / (2^(bits-1) - 1); its weights become the
-integers round(W / s) and its bias round(b / s) in the same units, so the layer computes s * (W_q x + b_q). The
-neurons need nothing else: the leak lam = 0.5 is already a one-bit shift, and the scale can be carried by the
-neurons' input resistance r (export_nir(weight_bits=...)) so that the graph holds the integers themselves. The
-observation normalizer stays a float affine map on the host, like the encoders of real chips.
+Each Linear layer of the network (the SNN's fc_in and fc_out; an MLP's layers alike) gets one scale
+s = max|W| / (2^(bits-1) - 1); its weights become the integers round(W / s) and its bias round(b / s) in the same
+units, so the layer computes s * (W_q x + b_q). The neurons need nothing else: the leak lam = 0.5 is already a
+one-bit shift, and the scale can be carried by the neurons' input resistance r (export_nir(weight_bits=...)) so
+that the graph holds the integers themselves. The observation normalizer stays a float affine map on the host,
+like the encoders of real chips.
 """
 
 from __future__ import annotations
@@ -13,8 +14,6 @@ import copy
 
 import torch
 import torch.nn as nn
-
-LAYERS = ("fc_in", "fc_out")
 
 
 def symmetric_quantize(weight: torch.Tensor, bias: torch.Tensor, bits: int = 8) -> tuple:
@@ -30,11 +29,13 @@ def symmetric_quantize(weight: torch.Tensor, bias: torch.Tensor, bits: int = 8) 
 
 
 def quantize_(model: nn.Module, bits: int = 8) -> dict:
-    """Replace the SNN layers' weights and biases of a SpikingModel by s * W_q and s * b_q (the integer network's
-    function), in place; returns a report per layer: scale, the largest weight error (at most s / 2), bias range."""
+    """Replace the weights and biases of every Linear layer of the model's network (model.mlp: the SNN's fc_in and
+    fc_out, or an MLP's layers) by s * W_q and s * b_q (the integer network's function), in place; returns a
+    report per layer: scale, the largest weight error (at most s / 2), the integer bias range."""
     report = {"bits": bits}
-    for name in LAYERS:
-        layer = getattr(model.mlp, name)
+    for name, layer in model.mlp.named_modules():
+        if not isinstance(layer, nn.Linear):
+            continue
         w_q, b_q, scale = symmetric_quantize(layer.weight, layer.bias, bits)
         with torch.no_grad():
             error = float((layer.weight - w_q * scale).abs().max())

@@ -83,6 +83,26 @@ def test_energy_of_trained_policies(trained_pair):
         log_dir=trained_pair,
     )  # the tables exist: not measured again, not replaced
     assert again.returncode == 2 and "energy.md exists: pass --force to replace it" in again.stderr
+    int8 = _run(
+        "energy.py",
+        "--task",
+        "franka_grasp_snn",
+        "--device",
+        "cpu",
+        "--num_envs",
+        "4",
+        "--steps",
+        "3",
+        "--quantize",
+        "int8",
+        log_dir=trained_pair,
+    )  # int8 weights priced at int8 energies, in files of their own beside the float32 ones
+    assert int8.returncode == 0, int8.stderr[-2000:]
+    with open(os.path.join(trained_pair, "franka_grasp_snn", run, "energy_int8.json")) as f:
+        out8 = json.load(f)
+    assert out8["weights"] == "int8" and (out8["alpha_m_pj"], out8["alpha_a_pj"]) == (0.23, 0.03)
+    assert out["weights"] == "float32" and out["alpha_m_pj"] == 4.6
+    assert out8["paper"]["rows"][0]["total_mj"] < out["paper"]["rows"][0]["total_mj"] / 10
 
 
 def test_wrong_model_kind_is_refused(trained_pair):

@@ -7,7 +7,7 @@ import torch
 from helpers import nir_actions
 from tensordict import TensorDict
 
-from grasp_gym.modules.quantize import quantized_copy, symmetric_quantize
+from grasp_gym.modules.quantize import quantize_, quantized_copy, symmetric_quantize
 from grasp_gym.modules.spiking import SpikingModel
 
 nir = pytest.importorskip("nir")
@@ -49,6 +49,20 @@ def test_quantized_copy_keeps_every_weight_within_half_a_step():
         assert torch.allclose(levels, levels.round(), atol=1e-4) and levels.abs().max() <= 127 + 1e-4
         assert report[name]["max_weight_error"] <= scale / 2 + 1e-7
     assert torch.equal(model.mlp.fc_in.weight, _model()[0].mlp.fc_in.weight)  # the float model is untouched
+
+
+def test_an_ann_is_quantized_layer_by_layer():
+    from rsl_rl.models import MLPModel
+
+    torch.manual_seed(0)
+    obs = TensorDict({"policy": torch.randn(8, 6)}, batch_size=[8])
+    ann = MLPModel(obs, {"actor": ["policy"]}, "actor", 3, hidden_dims=[16, 16])
+    report = quantize_(ann, bits=8)
+    linears = [m for m in ann.mlp.modules() if isinstance(m, torch.nn.Linear)]
+    assert len(linears) == 3 and len(report) == 1 + 3  # "bits" and one entry per Linear
+    for layer, entry in zip(linears, [v for k, v in report.items() if k != "bits"]):
+        levels = layer.weight.detach() / entry["scale"]
+        assert torch.allclose(levels, levels.round(), atol=1e-4) and float(levels.abs().max()) == pytest.approx(127)
 
 
 def test_the_integer_nir_graph_computes_the_quantized_network(tmp_path):
