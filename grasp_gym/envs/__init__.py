@@ -6,6 +6,7 @@ from grasp_gym.envs.franka.franka_grasp_config import (
     FrankaGraspAnnVanillaCfgPPO,
     FrankaGraspCfg,
     FrankaGraspCfgPPO,
+    FrankaGraspSnnLccCfgPPO,
     FrankaGraspSnnVanillaCfgPPO,
     FrankaGraspVanillaCfg,
     FrankaLiftCfg,
@@ -19,6 +20,7 @@ from grasp_gym.registry import task_registry
 
 task_registry.register("franka_grasp_snn", FrankaGrasp, FrankaGraspCfg(), FrankaGraspCfgPPO())
 task_registry.register("franka_grasp_ann", FrankaGrasp, FrankaGraspCfg(), FrankaGraspAnnCfgPPO())
+task_registry.register("franka_grasp_snn_lcc", FrankaGrasp, FrankaGraspCfg(), FrankaGraspSnnLccCfgPPO())
 task_registry.register("franka_grasp_snn_vanilla", FrankaGrasp, FrankaGraspVanillaCfg(), FrankaGraspSnnVanillaCfgPPO())
 task_registry.register("franka_grasp_ann_vanilla", FrankaGrasp, FrankaGraspVanillaCfg(), FrankaGraspAnnVanillaCfgPPO())
 task_registry.register("franka_lift_snn", FrankaGrasp, FrankaLiftCfg(), FrankaLiftCfgPPO())

@@ -121,12 +121,14 @@ class FrankaGraspCfgPPO(BaseTaskCfgPPO):
         hidden_dims = [256]
         obs_normalization = True
         snn_timesteps = 8
+        encoder = "direct"  # current injection; "lcc" = the paper's latency spike code (docs/spiking.md)
 
     class critic(BaseTaskCfgPPO.critic):
         class_name = "grasp_gym.modules.spiking:SpikingModel"
         hidden_dims = [256]
         obs_normalization = True
         snn_timesteps = 8
+        encoder = "direct"  # current injection; "lcc" = the paper's latency spike code (docs/spiking.md)
 
     class runner(BaseTaskCfgPPO.runner):
         experiment_name = "franka_grasp_snn"
@@ -163,6 +165,19 @@ class FrankaGraspSnnVanillaCfgPPO(FrankaGraspCfgPPO):
 
     class runner(FrankaGraspCfgPPO.runner):
         experiment_name = "franka_grasp_snn_vanilla"
+
+
+class FrankaGraspSnnLccCfgPPO(FrankaGraspCfgPPO):
+    """Spikes in, as a chip takes them: both networks read the observation through the paper's LCC code."""
+
+    class actor(FrankaGraspCfgPPO.actor):
+        encoder = "lcc"
+
+    class critic(FrankaGraspCfgPPO.critic):
+        encoder = "lcc"
+
+    class runner(FrankaGraspCfgPPO.runner):
+        experiment_name = "franka_grasp_snn_lcc"
 
 
 class FrankaGraspAnnVanillaCfgPPO(FrankaGraspAnnCfgPPO):
