@@ -96,12 +96,14 @@ def train_with_evaluations(
             "env_steps": done_iterations * steps_per_iteration,
             "train_s": train_s,
             "process_s": startup_s + train_s,
-            metric: result[metric],
+            # every success rate, not only the timed one: a pick run that never grasps shows it
+            **{k: v for k, v in result.items() if k.endswith("_rate")},
         }
         points.append(point)
+        others = ", ".join(f"{k} {100 * v:.1f} %" for k, v in point.items() if k.endswith("_rate") and k != metric)
         print(
             f"[speedrun] it {point['iteration']}: {metric} {100 * point[metric]:.1f} % after {train_s:.1f} s of "
-            f"training ({point['process_s']:.1f} s from start, evaluations excluded)",
+            f"training ({point['process_s']:.1f} s from start, evaluations excluded); {others}",
             flush=True,
         )
         if result[metric] >= THRESHOLDS[-1]:

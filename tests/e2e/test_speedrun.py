@@ -47,6 +47,8 @@ def test_speedrun_writes_phases_points_and_time_to_thresholds(tmp_path):
     assert [(pt["iteration"], pt["env_steps"]) for pt in result["points"]] == [(1, 2 * 96), (3, 4 * 96)]
     for pt in result["points"]:
         assert pt["process_s"] == pytest.approx(result["startup_s"] + pt["train_s"]) and 0.0 <= pt["reach_rate"] <= 1.0
+        # every success rate of the evaluation is kept, the untimed ones too
+        assert {k for k in pt if k.endswith("_rate")} == {k for k in result["final"] if k.endswith("_rate")}
     assert set(result["time_to"]) == {"50", "90", "95"} and result["final"]["episodes"] == 4
     assert os.path.isfile(result["checkpoint"]) and "| franka_reach_snn | 1 | cpu |" in p.stdout
     again = run_script("speedrun.py", *args, log_dir=tmp_path)
