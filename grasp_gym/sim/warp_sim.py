@@ -11,7 +11,20 @@ import numpy as np
 import torch
 import warp as wp
 
-from grasp_gym.sim.contacts import ContactCapacityError, overflow_message
+
+class ContactCapacityError(RuntimeError):
+    """Raised when MuJoCo Warp had to drop contacts or constraints (nconmax/njmax too small)."""
+
+
+def overflow_message(nconmax: int, njmax: int, num_worlds: int, nacon: int, max_nefc: int) -> str:
+    """One-line explanation of a contact/constraint overflow with the values needed."""
+    need_con = -(-nacon // max(num_worlds, 1))  # ceil: contacts per world actually requested
+    return (
+        f"MuJoCo Warp contact buffer overflow: {nacon} contacts over {num_worlds} worlds exceed "
+        f"sim.nconmax={nconmax} per world (need >= {need_con}), or constraints exceed sim.njmax={njmax} "
+        f"(largest world asked for {max_nefc}); raise sim.nconmax / sim.njmax "
+        f"(e.g. --set sim.nconmax={max(2 * need_con, nconmax + 1)} --set sim.njmax={max(2 * max_nefc, njmax + 1)})"
+    )
 
 
 def set_warp_verbose(verbose: bool) -> None:
@@ -57,7 +70,11 @@ def load_mj_model(xml_path: str, sim_cfg) -> mujoco.MjModel:
 class WarpSim:
     """Batched MuJoCo Warp simulation of num_worlds copies of one scene on a torch device."""
 
-    def __init__(self, mjm: mujoco.MjModel, num_worlds: int, device: str, sim_cfg) -> None:
+    def __init__(
+        self, mjm: mujoco.MjModel, num_worlds: int, device: str, sim_cfg, per_world_fields: tuple = ()
+    ) -> None:
+        """per_world_fields: Model fields (MuJoCo Warp's "*"-batched ones, e.g. "geom_friction") that get one row
+        per world, so each world can carry its own value (domain randomization); the others stay shared."""
         self.mjm = mjm
         self.num_worlds = num_worlds
         self.decimation = sim_cfg.decimation
@@ -67,7 +84,7 @@ class WarpSim:
         self.wp_device = wp.get_device("cpu" if cpu else f"cuda:{self.torch_device.index or 0}")
         self.is_cuda = self.wp_device.is_cuda
         with wp.ScopedDevice(self.wp_device):
-            self.model = mjw.put_model(mjm)
+            self.model = mjw.put_model(mjm, batch_sizes={name: num_worlds for name in per_world_fields})
             # hitting the solver's iteration cap is expected with few iterations: warn only about lost data
             self.model.opt.warn_overflow = _CAPACITY_BITS
             self.data = mjw.make_data(mjm, nworld=num_worlds, nconmax=self.nconmax, njmax=self.njmax)
@@ -101,6 +118,11 @@ class WarpSim:
         self.contact_dist = t(d.contact.dist)
         self.contact_worldid = t(d.contact.worldid)
         self.naconmax = self.contact_dist.shape[0]
+
+    def model_field(self, name: str) -> torch.Tensor:
+        """Zero-copy torch view of a Model field: (num_worlds, ...) if made per world, else (1, ...). Writes
+        reach the physics, the captured graphs included (they read the same memory)."""
+        return wp.to_torch(getattr(self.model, name))
 
     def _physics(self) -> None:
         for _ in range(self.decimation):
