@@ -26,6 +26,11 @@ BAD_INPUT = [
     ("train.py", ["--set", "rewards.scales.task=nan"], r"rewards\.scales\.task = nan: config numbers must be finite"),
     ("train.py", ["--set", "rewards.scales.task=1e999"], r"rewards\.scales\.task = inf: config numbers must be"),
     ("train.py", ["--set", "sim.dt=-0.01"], r"sim\.dt = -0\.01: must be > 0 and <= 0\.1"),
+    (
+        "train.py",
+        ["--task", "franka_grasp_snn_dr", "--set", "domain_rand.body_mass={'cube': (0.5, 0.1)}"],
+        r"domain_rand\.body_mass\['cube'\]: low 0\.5 > high 0\.1",
+    ),
     ("play.py", ["--set", "train.algorithm.gamma=2"], r"train\.algorithm\.gamma = 2\.0: must be > 0 and <= 1"),
     ("train.py", ["--resume", "--experiment_name", "nothing_here"], r"no runs in \S*nothing_here"),
     ("play.py", ["--experiment_name", "nothing_here"], r"no runs in \S*nothing_here"),

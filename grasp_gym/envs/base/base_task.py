@@ -12,6 +12,7 @@ from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.config.base_config import public_fields
 from grasp_gym.curriculum import Curriculum
 from grasp_gym.envs.base import step_recording
+from grasp_gym.envs.base.domain_rand import DomainRandomizer, per_world_fields
 from grasp_gym.envs.base.episode_stats import EpisodeStats
 from grasp_gym.envs.base.observations import ObservationBuilder
 from grasp_gym.envs.base.task_hooks import TaskHooks
@@ -55,9 +56,11 @@ class BaseTask(TaskHooks, VecEnv):
 
         xml = cfg.asset.file.format(GRASP_GYM_ROOT_DIR=GRASP_GYM_ROOT_DIR)
         self.mj_model = load_mj_model(xml, cfg.sim)
-        self.sim = WarpSim(self.mj_model, self.num_envs, sim_device, cfg.sim)
+        self.sim = WarpSim(self.mj_model, self.num_envs, sim_device, cfg.sim, per_world_fields(cfg.domain_rand))
 
         n, dev = self.num_envs, self.device
+        dr = cfg.domain_rand
+        self.domain_rand = DomainRandomizer(dr, self.sim, n, self.num_actions, dev) if dr.enabled else None
         self.actions = torch.zeros(n, self.num_actions, device=dev)
         self.rew_buf = torch.zeros(n, device=dev)
         self.reset_buf = torch.ones(n, dtype=torch.bool, device=dev)
@@ -160,7 +163,7 @@ class BaseTask(TaskHooks, VecEnv):
         """Everything on the device: clip, control, physics, post-physics; no host sync, no Python state."""
         clip = self.cfg.control.clip_actions
         torch.clamp(self._action_in, -clip, clip, out=self.actions)
-        self._pre_physics_step(self.actions)
+        self._pre_physics_step(self.actions if self.domain_rand is None else self.domain_rand.delayed(self.actions))
         self.sim.step()
         self.post_physics_step()
 
@@ -252,7 +255,10 @@ class BaseTask(TaskHooks, VecEnv):
 
     @torch.inference_mode()
     def reset_envs(self, mask: torch.Tensor) -> None:
-        """Masked reset: sample new states for the envs in mask and write them into the simulation."""
+        """Masked reset: sample new states (and physical parameters) for the envs in mask, write them into the
+        simulation."""
+        if self.domain_rand is not None:
+            self.domain_rand.resample(mask)  # first: the reset state may depend on them (the cube's rest height)
         qpos, qvel, ctrl = self._sample_reset_state(mask)
         self.sim.reset_worlds(mask, qpos, qvel, ctrl)
         self.episode_length_buf.masked_fill_(mask, 0)
@@ -287,12 +293,18 @@ class BaseTask(TaskHooks, VecEnv):
 
     # ------------------------------------------------------------------ checkpoint state
     def state_dict(self) -> dict:
-        """Env state that must survive a resume: the step counter (the curriculum's clock too)."""
-        return {"common_step_counter": self.common_step_counter}
+        """Env state that must survive a resume: the step counter (the curriculum's clock too), and every world's
+        randomized parameters."""
+        state = {"common_step_counter": self.common_step_counter}
+        if self.domain_rand is not None:
+            state["domain_rand"] = self.domain_rand.state_dict()
+        return state
 
     def load_state_dict(self, state: dict) -> None:
         """Restore what state_dict saved; the curriculum continues at that step."""
         self.common_step_counter = int(state.get("common_step_counter", 0))
+        if self.domain_rand is not None and "domain_rand" in state:
+            self.domain_rand.load_state_dict(state["domain_rand"])
         if self.curriculum is not None:
             self.curriculum.start_at(self.common_step_counter)
 

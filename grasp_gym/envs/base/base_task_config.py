@@ -66,6 +66,16 @@ class BaseTaskCfg(BaseConfig):
             align_terms = []  # reward terms of the alignment group
             grasp_terms = []  # reward terms of the grasp group
 
+    class domain_rand:
+        # per world, resampled at each world's reset (docs/domain_randomization.md); off: the model's values
+        enabled = False
+        geom_friction = {}  # geom name -> (low, high) factor on the model's sliding friction
+        body_mass = {}  # body name -> (low, high) kg; its inertia scales with it
+        box_size = {}  # box geom name -> (low, high) m of its first edge (the others keep their ratio to it)
+        actuator_gain = {}  # position actuator name -> (low, high) factor on its kp and kv
+        joint_damping = {}  # joint name -> (low, high) factor on its damping
+        action_delay = (0, 0)  # decisions (integers): a world acts on the command of that many decisions ago
+
     class observations:
         policy = []  # term names, concatenated in this order into the "policy" group
         critic = []  # the "critic" group (privileged terms allowed); empty = the policy terms

@@ -53,8 +53,9 @@ class FrankaGrasp(BaseTask):
         host = mujoco.MjData(mjm)
         mujoco.mj_kinematics(mjm, host)  # world pose of the table geom (it may sit in a body)
         self.table_top = float(host.geom_xpos[table][2] + mjm.geom_size[table][2])
-        self.cube_half = float(mjm.geom_size[self.cube_geom][0])
+        self.cube_half = float(mjm.geom_size[self.cube_geom][0])  # the scene's; per world: world_cube_half()
         self.cube_rest_z = self.table_top + self.cube_half
+        self._geom_size = sim.model_field("geom_size")  # one row per world where domain_rand sizes the cube
 
         home = torch.as_tensor(sim.numpy_keyframe_qpos(mjm, "home"), dtype=torch.float, device=dev)
         for name, value in self.cfg.init_state.default_joint_angles.items():
@@ -73,6 +74,14 @@ class FrankaGrasp(BaseTask):
         self.prev_grip_pos = torch.zeros(n, 3, device=dev)
         self.grip_vel = torch.zeros(n, 3, device=dev)
         self.geo: GraspGeometry | None = None
+
+    def world_cube_half(self) -> torch.Tensor:
+        """(n,) every world's cube half-edge, m (the scene's unless domain_rand.box_size sizes it)."""
+        return self._geom_size[:, self.cube_geom, 0].expand(self.num_envs)
+
+    def world_cube_rest_z(self) -> torch.Tensor:
+        """(n,) height of every world's cube centre resting on the table, m."""
+        return self.table_top + self.world_cube_half()
 
     def _curriculum_signals(self) -> tuple:
         return self.geo.d_mid, self.geo.grasped
@@ -115,8 +124,8 @@ class FrankaGrasp(BaseTask):
             self.cube_qadr,
             contacts,
             self.cfg.rewards,
-            self.cube_half,
-            self.cube_rest_z,
+            self.world_cube_half(),
+            self.world_cube_rest_z(),
         )
         if after_reset:
             # the worlds that kept going keep this step's velocity; new episodes start at rest (_on_reset set
@@ -141,7 +150,7 @@ class FrankaGrasp(BaseTask):
         c = self.cube_qadr
         qpos[:, c] = region["x"][0] + u[:, 0] * (region["x"][1] - region["x"][0])
         qpos[:, c + 1] = region["y"][0] + u[:, 1] * (region["y"][1] - region["y"][0])
-        qpos[:, c + 2] = self.cube_rest_z
+        qpos[:, c + 2] = self.world_cube_rest_z()
         yaw = region["yaw"][0] + u[:, 2] * (region["yaw"][1] - region["yaw"][0])
         qpos[:, c + 3 : c + 7] = quat_from_yaw(yaw)
         ctrl = self.default_ctrl.expand(n, -1).clone()
@@ -203,6 +212,7 @@ class FrankaGrasp(BaseTask):
             "arm_qpos": q[:, self.arm_qadr],
             "pad_contacts": torch.stack([g.left_contact, g.right_contact], dim=-1).float(),
             "cube_lin_vel": self.sim.qvel[:, self.cube_vadr : self.cube_vadr + 3],
+            "cube_size": 2.0 * self.world_cube_half().unsqueeze(1),  # edge, m
         }
 
     # ------------------------------------------------------------------ the paper's reward terms
@@ -245,7 +255,8 @@ class FrankaGrasp(BaseTask):
     def _reward_lift(self) -> torch.Tensor:
         """Beyond the paper: cube height above rest while grasped, saturating at rewards.lift_height (m)."""
         g = self.geo
-        height = torch.clamp((g.cube_pos[:, 2] - self.cube_rest_z) / self.cfg.rewards.lift_height, 0.0, 1.0)
+        rise = g.cube_pos[:, 2] - self.world_cube_rest_z()
+        height = torch.clamp(rise / self.cfg.rewards.lift_height, 0.0, 1.0)
         return height * g.grasped.float()
 
     def _reward_action_rate(self) -> torch.Tensor:

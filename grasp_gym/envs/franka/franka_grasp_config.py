@@ -200,3 +200,48 @@ class FrankaLiftCfgPPO(FrankaGraspCfgPPO):
 
     class runner(FrankaGraspCfgPPO.runner):
         experiment_name = "franka_lift_snn"
+
+
+class CubeDomainRand(BaseTaskCfg.domain_rand):
+    """The *_dr tasks' ranges: they hold the held-out settings of docs/domain_randomization.md inside."""
+
+    enabled = True
+    geom_friction = {"left_pad": (0.4, 1.2), "right_pad": (0.4, 1.2), "cube_geom": (0.4, 1.2)}
+    body_mass = {"cube": (0.03, 0.6)}  # kg; the scene's cube: 0.1
+    box_size = {"cube_geom": (0.035, 0.065)}  # m of edge; the scene's: 0.05
+    actuator_gain = {f"actuator{i}": (0.8, 1.2) for i in range(1, 8)}
+    joint_damping = {f"joint{i}": (0.8, 1.2) for i in range(1, 8)}
+    action_delay = (0, 1)
+
+
+class CubeSensorNoise(BaseTaskCfg.noise):
+    """Uniform noise on the actor's positions (m): a cube seen by a camera within +-5 mm."""
+
+    add_noise = True
+
+    class noise_scales:
+        grip_pos = 0.002
+        cube_pos = 0.005
+        delta = 0.005
+        goal_delta = 0.005
+
+
+class FrankaGraspDrCfg(FrankaGraspCfg):
+    """The grasp task on cubes of 3.5-6.5 cm, 0.03-0.6 kg, other frictions, arm gains and damping, a delay of up
+    to one decision and noisy positions; the critic also sees the cube's edge."""
+
+    domain_rand = CubeDomainRand
+    noise = CubeSensorNoise
+
+    class observations(FrankaGraspCfg.observations):
+        critic = POLICY_TERMS + PRIVILEGED_TERMS + ["cube_size"]
+
+    class normalization(FrankaGraspCfg.normalization):
+        minmax_bounds = {**FrankaGraspCfg.normalization.minmax_bounds, "cube_size": (0.03, 0.07)}
+
+
+class FrankaGraspDrCfgPPO(FrankaGraspCfgPPO):
+    """The spiking actor-critic on the randomized grasp task, logged under its own experiment."""
+
+    class runner(FrankaGraspCfgPPO.runner):
+        experiment_name = "franka_grasp_snn_dr"

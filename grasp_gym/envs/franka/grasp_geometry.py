@@ -40,7 +40,8 @@ class GraspGeometry:
 
 
 def compute_geometry(sim, site_ids, finger_qadr, finger_act, cube_qadr, contacts, rew_cfg, cube_half, cube_rest_z):
-    """GraspGeometry from the simulation's current poses, contacts and finger state."""
+    """GraspGeometry from the simulation's current poses, contacts and finger state; cube_half and cube_rest_z
+    are per-world (n,) tensors (m)."""
     sx = sim.site_xpos
     grip = sx[:, site_ids["grip_site"]]
     lf, rf = sx[:, site_ids["left_finger_site"]], sx[:, site_ids["right_finger_site"]]
@@ -52,9 +53,9 @@ def compute_geometry(sim, site_ids, finger_qadr, finger_act, cube_qadr, contacts
     rel = cube - grip
     d_align = torch.linalg.norm(rel[:, :2], dim=-1)
     opening = sim.qpos[:, finger_qadr].sum(dim=-1)
-    width = 2.0 * cube_half
+    width = (2.0 * cube_half).expand_as(opening)
     positioned = (d_align < rew_cfg.close_radius) & (torch.abs(mid[:, 2] - cube[:, 2]) < rew_cfg.close_radius)
-    opening_target = torch.where(positioned, torch.full_like(opening, width), torch.full_like(opening, rew_cfg.g_open))
+    opening_target = torch.where(positioned, width, torch.full_like(opening, rew_cfg.g_open))
     yaw_rel = wrap_to_pi(torch.atan2(y_axis[:, 1], y_axis[:, 0]) - yaw_from_quat(cube_quat))
     squeeze = sim.ctrl[:, finger_act].sum(dim=-1) < opening - rew_cfg.squeeze_margin
     closed = squeeze & (opening < width + rew_cfg.width_tolerance) & (opening > width - rew_cfg.width_tolerance)
