@@ -15,13 +15,7 @@ from grasp_gym.envs.franka.franka_grasp_config import (
     FrankaLiftCfgPPO,
 )
 from grasp_gym.envs.franka.franka_pick import FrankaPick
-from grasp_gym.envs.franka.franka_pick_config import (
-    FrankaPickAnnCfgPPO,
-    FrankaPickCfg,
-    FrankaPickCfgPPO,
-    FrankaPickDrCfg,
-    FrankaPickDrCfgPPO,
-)
+from grasp_gym.envs.franka.franka_pick_config import FrankaPickAnnCfgPPO, FrankaPickCfg, FrankaPickCfgPPO
 from grasp_gym.envs.franka.franka_reach import FrankaReach
 from grasp_gym.envs.franka.franka_reach_config import FrankaReachCfg, FrankaReachCfgPPO
 from grasp_gym.registry import task_registry
@@ -35,5 +29,4 @@ task_registry.register("franka_grasp_ann_vanilla", FrankaGrasp, FrankaGraspVanil
 task_registry.register("franka_lift_snn", FrankaGrasp, FrankaLiftCfg(), FrankaLiftCfgPPO())
 task_registry.register("franka_pick_snn", FrankaPick, FrankaPickCfg(), FrankaPickCfgPPO())
 task_registry.register("franka_pick_ann", FrankaPick, FrankaPickCfg(), FrankaPickAnnCfgPPO())
-task_registry.register("franka_pick_snn_dr", FrankaPick, FrankaPickDrCfg(), FrankaPickDrCfgPPO())
 task_registry.register("franka_reach_snn", FrankaReach, FrankaReachCfg(), FrankaReachCfgPPO())

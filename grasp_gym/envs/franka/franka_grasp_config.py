@@ -55,6 +55,7 @@ class FrankaGraspCfg(BaseTaskCfg):
             "arm_qpos": (-3.1, 3.8),
             "pad_contacts": (0.0, 1.0),
             "cube_lin_vel": (-2.0, 2.0),
+            "cube_size": (0.03, 0.07),  # m (the *_dr tasks' critic)
         }
 
     class noise(BaseTaskCfg.noise):
@@ -223,7 +224,6 @@ class CubeSensorNoise(BaseTaskCfg.noise):
         grip_pos = 0.002
         cube_pos = 0.005
         delta = 0.005
-        goal_delta = 0.005
 
 
 class FrankaGraspDrCfg(FrankaGraspCfg):
@@ -235,9 +235,6 @@ class FrankaGraspDrCfg(FrankaGraspCfg):
 
     class observations(FrankaGraspCfg.observations):
         critic = POLICY_TERMS + PRIVILEGED_TERMS + ["cube_size"]
-
-    class normalization(FrankaGraspCfg.normalization):
-        minmax_bounds = {**FrankaGraspCfg.normalization.minmax_bounds, "cube_size": (0.03, 0.07)}
 
 
 class FrankaGraspDrCfgPPO(FrankaGraspCfgPPO):

@@ -1,12 +1,6 @@
 """Configs of the pick task: the grasp task's configs with a goal in the air for the grasped cube."""
 
-from grasp_gym.envs.franka.franka_grasp_config import (
-    CubeDomainRand,
-    CubeSensorNoise,
-    FrankaGraspAnnCfgPPO,
-    FrankaGraspCfg,
-    FrankaGraspCfgPPO,
-)
+from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspAnnCfgPPO, FrankaGraspCfg, FrankaGraspCfgPPO
 
 # 18 actor inputs, the paper's N0: cube_pos of the grasp task (recoverable as grip_pos + delta) makes room for the
 # vector from the cube to the goal
@@ -74,23 +68,3 @@ class FrankaPickAnnCfgPPO(FrankaGraspAnnCfgPPO):
 
     class runner(FrankaGraspAnnCfgPPO.runner):
         experiment_name = "franka_pick_ann"
-
-
-class FrankaPickDrCfg(FrankaPickCfg):
-    """The pick task with the grasp task's domain randomization; the critic also sees the cube's edge."""
-
-    domain_rand = CubeDomainRand
-    noise = CubeSensorNoise
-
-    class observations(FrankaPickCfg.observations):
-        critic = PICK_POLICY_TERMS + PICK_PRIVILEGED_TERMS + ["cube_size"]
-
-    class normalization(FrankaPickCfg.normalization):
-        minmax_bounds = {**FrankaPickCfg.normalization.minmax_bounds, "cube_size": (0.03, 0.07)}
-
-
-class FrankaPickDrCfgPPO(FrankaPickCfgPPO):
-    """The spiking actor-critic on the randomized pick task, logged under its own experiment."""
-
-    class runner(FrankaPickCfgPPO.runner):
-        experiment_name = "franka_pick_snn_dr"
