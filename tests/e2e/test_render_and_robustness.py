@@ -1,0 +1,76 @@
+"""Two scripts that write beside the runs: render_frame.py (the picture goes under the log root unless --out names a
+path, never replaced without --force: the README's picture in docs/images/ stays as committed) and robustness.py
+(held-out settings, grasps followed by a scripted lift)."""
+
+import json
+import os
+import subprocess
+import sys
+
+import imageio.v2 as imageio
+from helpers import run_script
+
+from grasp_gym import GRASP_GYM_ROOT_DIR
+
+SCRIPT = os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "render_frame.py")
+COMMITTED = os.path.join(GRASP_GYM_ROOT_DIR, "docs", "images", "grasp_scene.png")
+
+
+def _render(*argv, log_dir):
+    return subprocess.run(
+        [sys.executable, SCRIPT, "--width", "64", "--height", "48", *argv],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=dict(os.environ, GRASP_GYM_LOG_DIR=str(log_dir)),
+    )
+
+
+def test_default_output_is_under_the_log_root_and_is_not_replaced(tmp_path):
+    committed = os.stat(COMMITTED).st_mtime_ns
+    p = _render(log_dir=tmp_path)
+    assert p.returncode == 0, p.stderr[-2000:]
+    path = tmp_path / "render" / "grasp_scene.png"
+    frame = imageio.imread(path)
+    assert frame.shape == (48, 64, 3) and frame.std() > 5  # a picture of the scene, not a blank frame
+    again = _render(log_dir=tmp_path)
+    assert again.returncode == 2 and f"{path} exists: pass --force to replace it" in again.stderr
+    assert _render("--force", log_dir=tmp_path).returncode == 0
+    assert os.stat(COMMITTED).st_mtime_ns == committed
+
+
+SEED3 = os.path.join(GRASP_GYM_ROOT_DIR, "pretrained", "franka_grasp_snn_seed3", "model_299.pt")
+
+
+def test_robustness_evaluates_each_setting_and_lifts_after_the_grasp(tmp_path):
+    args = ["--task", "franka_grasp_snn", "--sim_device", "cpu", "--num_envs", "4", "--episodes", "4"]
+    args += ["--checkpoints", SEED3]
+    p = run_script("robustness.py", *args, "--settings", "nominal", "edge_4cm", log_dir=tmp_path, timeout=600)
+    assert p.returncode == 0, p.stderr[-2000:]
+    path = tmp_path / "robustness" / "robustness.json"
+    rows = json.loads(path.read_text())["rows"]
+    assert [(r["setting"], r["episodes"]) for r in rows] == [("nominal", 4), ("edge_4cm", 4)]
+    nominal = rows[0]
+    # this policy grasps the scene's cube in 100 % of 64 CPU episodes, and the lift raises every one of them
+    assert nominal["grasp_rate"] >= 0.75 and nominal["lift_share"] >= 0.75
+    for r in rows:
+        assert r["grasps"] == round(r["grasp_rate"] * 4) and (r["lift_share"] is None or 0 <= r["lift_share"] <= 1)
+    again = run_script("robustness.py", *args, "--settings", "nominal", log_dir=tmp_path)
+    assert again.returncode == 2 and f"{path} exists: pass --force to replace it" in again.stderr
+    bad = run_script("robustness.py", *args, "--settings", "moon_gravity", log_dir=tmp_path)
+    errors = [line for line in bad.stderr.splitlines() if "error:" in line]
+    assert bad.returncode == 2 and errors == [
+        "error: unknown setting 'moon_gravity'; available: "
+        + ", ".join(
+            [
+                "nominal",
+                "edge_4cm",
+                "edge_6cm",
+                "mass_0.05kg",
+                "mass_0.5kg",
+                "friction_half",
+                "noise_5mm",
+                "all_at_once",
+            ]
+        )
+    ]
