@@ -76,6 +76,8 @@ class DomainRandomizer:
         self.values = {e: torch.ones(num_envs, len(self.ids[e]), device=device) for e in FIELDS_OF}
         for entry in _POSITIVE:  # absolute values: start at the model's
             self.values[entry][:] = self._model_value(entry)
+        ids = dict(self.ids, joint_damping=[int(mjm.jnt_dofadr[j]) for j in self.ids["joint_damping"]])  # dofs
+        self.index = {e: torch.tensor(i, dtype=torch.long, device=device) for e, i in ids.items()}
         self.delay = torch.zeros(num_envs, dtype=torch.long, device=device)
         self.history = torch.zeros(self.max_delay + 1, num_envs, num_actions, device=device)
         self._ancestors = {b: self._ancestors_of(mjm, b) for b in self.ids["body_mass"]}
@@ -129,17 +131,16 @@ class DomainRandomizer:
 
     def write(self) -> None:
         """Write every world's values into the per-world Model fields."""
-        field, nom, v = self.fields.__getitem__, self.nominal, self.values
-        for k, g in enumerate(self.ids["geom_friction"]):
-            field("geom_friction")[:, g, 0] = nom["geom_friction"][g, 0] * v["geom_friction"][:, k]
-        for k, a in enumerate(self.ids["actuator_gain"]):  # kp, and the bias's -kp and -kv
-            field("actuator_gainprm")[:, a, 0] = nom["actuator_gainprm"][a, 0] * v["actuator_gain"][:, k]
-            bias = nom["actuator_biasprm"][a, 1:3].unsqueeze(0) * v["actuator_gain"][:, k : k + 1]
-            field("actuator_biasprm")[:, a, 1:3] = bias
+        field, nom, v, index = self.fields.__getitem__, self.nominal, self.values, self.index
         mjm = self.sim.mjm
-        for k, j in enumerate(self.ids["joint_damping"]):
-            dof = int(mjm.jnt_dofadr[j])
-            field("dof_damping")[:, dof] = nom["dof_damping"][dof] * v["joint_damping"][:, k]
+        # the factors: one indexed write per field for all entries (few launches inside the recorded step)
+        if len(g := index["geom_friction"]):
+            field("geom_friction")[:, g, 0] = nom["geom_friction"][g, 0] * v["geom_friction"]
+        if len(a := index["actuator_gain"]):  # kp, and the bias's -kp and -kv
+            field("actuator_gainprm")[:, a, 0] = nom["actuator_gainprm"][a, 0] * v["actuator_gain"]
+            field("actuator_biasprm")[:, a, 1:3] = nom["actuator_biasprm"][a, 1:3] * v["actuator_gain"].unsqueeze(2)
+        if len(dof := index["joint_damping"]):
+            field("dof_damping")[:, dof] = nom["dof_damping"][dof] * v["joint_damping"]
         mass_ratio, size_ratio = {}, {}  # per body: the factors its inertia follows
         for k, b in enumerate(self.ids["body_mass"]):
             mass_ratio[b] = v["body_mass"][:, k] / float(mjm.body_mass[b])

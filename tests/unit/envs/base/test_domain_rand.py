@@ -173,3 +173,20 @@ def test_bad_ranges_are_one_line_errors_naming_the_field(dr_env, entry, value, m
     setattr(cfg, entry, value)
     with pytest.raises(ValueError, match=message):
         DomainRandomizer(cfg, dr_env.sim, NUM_ENVS, 7, torch.device("cpu"))
+
+
+def test_arm_gains_and_damping_scale_the_mjcf_values(dr_env):
+    env = dr_env
+    dr = env.domain_rand
+    dr.values["actuator_gain"][:] = torch.tensor([0.8, 1.0, 1.2, 1.1]).unsqueeze(1)
+    dr.values["joint_damping"][:] = torch.tensor([1.2, 0.8, 1.0, 0.9]).unsqueeze(1)
+    dr.write()
+    a1 = mujoco.mj_name2id(env.mj_model, mujoco.mjtObj.mjOBJ_ACTUATOR, "actuator1")
+    j1 = mujoco.mj_name2id(env.mj_model, mujoco.mjtObj.mjOBJ_JOINT, "joint1")
+    gain, bias = env.sim.model_field("actuator_gainprm"), env.sim.model_field("actuator_biasprm")
+    # panda.xml: actuator1 kp = 2000, kv = 120 (a position actuator: gain kp, bias -kp q - kv qdot); joint1 damping 0.7
+    assert gain[:, a1, 0].tolist() == pytest.approx([1600.0, 2000.0, 2400.0, 2200.0])
+    assert bias[:, a1, 1].tolist() == pytest.approx([-1600.0, -2000.0, -2400.0, -2200.0])
+    assert bias[:, a1, 2].tolist() == pytest.approx([-96.0, -120.0, -144.0, -132.0])
+    damping = env.sim.model_field("dof_damping")[:, int(env.mj_model.jnt_dofadr[j1])]
+    assert damping.tolist() == pytest.approx([0.84, 0.56, 0.7, 0.63])
