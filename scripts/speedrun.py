@@ -5,10 +5,11 @@ deterministic episodes (untimed), and report the time to 50 / 90 / 95 % success.
     python scripts/speedrun.py --summarize RESULT.json [...]      # the Markdown table of several runs
 
 Writes <date>_<card>_<task>_seed<seed>.json under $GRASP_GYM_LOG_DIR/speedrun/ (or --out; an existing one is replaced
-only with --force): the start-up phases (imports, configs, env build = warp compile or cache load and physics graph
-capture, runner build = models, env warm-up = the step's torch.compile and CUDA-graph recording, policy warm-up = the
-actor's compile), every evaluation point, the time to each threshold in seconds of training and from process start
-(start-up + training, evaluations excluded), and the final policy's success.
+only with --force): the start-up phases (imports of torch, then of warp / mujoco_warp / rsl-rl and the tasks, CUDA
+context, configs, env build = warp compile or cache load and physics graph capture, runner build = models, env warm-up
+= the step's torch.compile and CUDA-graph recording, policy warm-up = the actor's compile), every evaluation point,
+the time to each threshold in seconds of training and from process start (start-up + training, evaluations excluded),
+and the final policy's success.
 """
 
 import time
@@ -43,15 +44,18 @@ def speedrun(args) -> dict:
     """Build, warm up, train with evaluations, evaluate the final policy; returns the result dict."""
     import torch
 
+    from grasp_gym.lab.speedrun import Clock, evaluate_fixed, train_with_evaluations, warm_up_env
+
+    clock = Clock(START, args.sim_device)
+    clock.lap("import_torch", sync=False)
     import grasp_gym.envs  # noqa: F401  (registers the tasks)
     from grasp_gym import cli
-    from grasp_gym.lab.speedrun import Clock, evaluate_fixed, train_with_evaluations, warm_up_env
     from grasp_gym.paths import log_root, refuse_existing
     from grasp_gym.registry import task_registry
     from grasp_gym.seeding import set_seed
 
-    clock = Clock(START, args.sim_device)
-    clock.lap("imports")
+    clock.lap("import_sim_rl", sync=False)  # warp, mujoco_warp, rsl-rl, tensordict and the tasks
+    clock.lap("cuda_init")  # the first device sync creates the CUDA context (nothing on the CPU)
     card = card_name(args.sim_device)
     env_cfg, train_cfg = cli.configs_for(args)
     slug = "-".join(card.lower().replace("nvidia", " ").split())

@@ -25,9 +25,11 @@ class Clock:
         if str(self.device).startswith("cuda"):
             torch.cuda.synchronize(self.device)
 
-    def lap(self, name: str) -> float:
-        """Close the phase `name` (seconds since the previous lap) and return its length."""
-        self.sync()
+    def lap(self, name: str, sync: bool = True) -> float:
+        """Close the phase `name` (seconds since the previous lap) and return its length; sync=False for phases
+        before the device is touched (the first sync creates the CUDA context)."""
+        if sync:
+            self.sync()
         now = time.perf_counter()
         self.phases[name] = now - self._mark
         self._mark = now

@@ -34,7 +34,9 @@ def test_speedrun_writes_phases_points_and_time_to_thresholds(tmp_path):
     with open(tmp_path / "speedrun" / name) as f:
         result = json.load(f)
     assert list(result["phases_s"]) == [
-        "imports",
+        "import_torch",
+        "import_sim_rl",
+        "cuda_init",
         "configs",
         "env_build",
         "runner_build",
