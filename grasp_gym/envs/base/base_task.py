@@ -164,6 +164,8 @@ class BaseTask(TaskHooks, VecEnv):
         clip = self.cfg.control.clip_actions
         torch.clamp(self._action_in, -clip, clip, out=self.actions)
         self._pre_physics_step(self.actions if self.domain_rand is None else self.domain_rand.delayed(self.actions))
+        if self.domain_rand is not None:
+            self.domain_rand.push(self.episode_length_buf)
         self.sim.step()
         self.post_physics_step()
 

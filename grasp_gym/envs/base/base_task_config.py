@@ -75,6 +75,9 @@ class BaseTaskCfg(BaseConfig):
         actuator_gain = {}  # position actuator name -> (low, high) factor on its kp and kv
         joint_damping = {}  # joint name -> (low, high) factor on its damping
         action_delay = (0, 0)  # decisions (integers): a world acts on the command of that many decisions ago
+        push_body = ""  # a body on a free joint (the cube) whose x, y velocity gets a kick every push_interval
+        push_interval = 0  # decisions between two kicks of one world (0 = never)
+        push_velocity = 0.0  # m/s: each kick is uniform in +-this, in x and in y
 
     class observations:
         policy = []  # term names, concatenated in this order into the "policy" group

@@ -78,6 +78,7 @@ class DomainRandomizer:
             self.values[entry][:] = self._model_value(entry)
         ids = dict(self.ids, joint_damping=[int(mjm.jnt_dofadr[j]) for j in self.ids["joint_damping"]])  # dofs
         self.index = {e: torch.tensor(i, dtype=torch.long, device=device) for e, i in ids.items()}
+        self.push_interval, self.push_velocity, self.push_dof = self._push_settings(cfg, mjm)
         self.delay = torch.zeros(num_envs, dtype=torch.long, device=device)
         self.history = torch.zeros(self.max_delay + 1, num_envs, num_actions, device=device)
         self._ancestors = {b: self._ancestors_of(mjm, b) for b in self.ids["body_mass"]}
@@ -97,6 +98,24 @@ class DomainRandomizer:
                 and mjm.actuator_biastype[idx] == mujoco.mjtBias.mjBIAS_AFFINE
             ):
                 raise ValueError(f"domain_rand.actuator_gain: actuator '{name}' is not a position (PD) actuator")
+
+    @staticmethod
+    def _push_settings(cfg, mjm) -> tuple:
+        """(interval, velocity, first dof of the pushed body's free joint), checked."""
+        interval, velocity = cfg.push_interval, float(cfg.push_velocity)
+        if isinstance(interval, bool) or not isinstance(interval, int) or interval < 0:
+            raise ValueError(f"domain_rand.push_interval must be a non-negative integer, got {interval!r}")
+        if velocity < 0:
+            raise ValueError(f"domain_rand.push_velocity must be non-negative, got {velocity}")
+        if interval == 0:
+            return 0, 0.0, 0
+        body = mujoco.mj_name2id(mjm, mujoco.mjtObj.mjOBJ_BODY, cfg.push_body)
+        if body < 0:
+            raise ValueError(f"domain_rand.push_body: the scene has no body {cfg.push_body!r}")
+        joint = int(mjm.body_jntadr[body])
+        if joint < 0 or mjm.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
+            raise ValueError(f"domain_rand.push_body: body {cfg.push_body!r} is not on a free joint")
+        return interval, velocity, int(mjm.jnt_dofadr[joint])
 
     @staticmethod
     def _ancestors_of(mjm, body: int) -> list:
@@ -162,6 +181,15 @@ class DomainRandomizer:
             iw = nom["body_invweight0"][b]
             field("body_invweight0")[:, b, 0] = iw[0] / km
             field("body_invweight0")[:, b, 1] = iw[1] / (km * ks * ks)
+
+    # ------------------------------------------------------------------ pushes
+    def push(self, episode_length: torch.Tensor) -> None:
+        """Kick the pushed body's x, y velocity in every world whose episode is at a multiple of push_interval."""
+        if self.push_interval == 0:
+            return
+        due = (episode_length > 0) & (episode_length % self.push_interval == 0)
+        kick = (2.0 * torch.rand(self.n, 2, device=self.device) - 1.0) * self.push_velocity
+        self.sim.qvel[:, self.push_dof : self.push_dof + 2].add_(kick * due.unsqueeze(1))
 
     # ------------------------------------------------------------------ action delay
     def delayed(self, actions: torch.Tensor) -> torch.Tensor:

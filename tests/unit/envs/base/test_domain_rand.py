@@ -190,3 +190,39 @@ def test_arm_gains_and_damping_scale_the_mjcf_values(dr_env):
     assert bias[:, a1, 2].tolist() == pytest.approx([-96.0, -120.0, -144.0, -132.0])
     damping = env.sim.model_field("dof_damping")[:, int(env.mj_model.jnt_dofadr[j1])]
     assert damping.tolist() == pytest.approx([0.84, 0.56, 0.7, 0.63])
+
+
+def test_pushes_kick_the_cube_only_at_their_interval(dr_env):
+    env = dr_env
+    cfg = copy.deepcopy(env.cfg.domain_rand)
+    cfg.push_body, cfg.push_interval, cfg.push_velocity = "cube", 5, 1.0
+    dr = DomainRandomizer(cfg, env.sim, NUM_ENVS, 7, torch.device("cpu"))
+    set_cube(env, [0.05] * 4, [0.1] * 4)
+    settle_cube(env)
+    v = env.sim.qvel[:, env.cube_vadr : env.cube_vadr + 6].clone()
+    torch.manual_seed(0)
+    dr.push(torch.tensor([5, 4, 10, 0]))  # decisions into the episode: worlds 0 and 2 are due, 3 just started
+    kicked = env.sim.qvel[:, env.cube_vadr : env.cube_vadr + 6] - v
+    assert kicked[[1, 3]].abs().max() == 0 and kicked[:, 2:].abs().max() == 0  # x, y only
+    speed = torch.linalg.norm(kicked[:, :2], dim=1)
+    assert bool((kicked[[0, 2], :2].abs() <= 1.0).all()) and speed[[0, 2]].min() > 0.3  # seed 0's kicks
+    x0 = env.sim.qpos[:, env.cube_qadr : env.cube_qadr + 2].clone()
+    env.sim.step()  # one decision (2 x 10 ms): the kicked cubes slide (friction takes < 0.25 m/s), the others stay
+    moved = torch.linalg.norm(env.sim.qpos[:, env.cube_qadr : env.cube_qadr + 2] - x0, dim=1)
+    assert moved[1].item() < 1e-5 and moved[3].item() < 1e-5 and moved[[0, 2]].min().item() > 1e-3
+
+
+@pytest.mark.parametrize(
+    "changes, message",
+    [
+        ({"push_interval": 5, "push_body": "hand"}, r"domain_rand\.push_body: body 'hand' is not on a free joint"),
+        ({"push_interval": 5, "push_body": "moon"}, r"domain_rand\.push_body: the scene has no body 'moon'"),
+        ({"push_interval": -1}, r"domain_rand\.push_interval must be a non-negative integer, got -1"),
+    ],
+)
+def test_bad_push_settings_are_one_line_errors(dr_env, changes, message):
+    cfg = copy.deepcopy(dr_env.cfg.domain_rand)
+    for key, value in changes.items():
+        setattr(cfg, key, value)
+    with pytest.raises(ValueError, match=message):
+        DomainRandomizer(cfg, dr_env.sim, NUM_ENVS, 7, torch.device("cpu"))
