@@ -226,3 +226,19 @@ def test_bad_push_settings_are_one_line_errors(dr_env, changes, message):
         setattr(cfg, key, value)
     with pytest.raises(ValueError, match=message):
         DomainRandomizer(cfg, dr_env.sim, NUM_ENVS, 7, torch.device("cpu"))
+
+
+def test_a_delayed_world_drives_its_gripper_with_the_previous_command(dr_env):
+    env = dr_env
+    env.reset()
+    dr = env.domain_rand
+    dr.delay.copy_(torch.tensor([0, 1, 0, 1]))
+    dr.history.zero_()
+    close = torch.zeros(NUM_ENVS, 7)
+    close[:, 6] = -1.0  # gripper command -1: finger target 0
+    env.step(close)
+    fingers = env.sim.ctrl[:, env.finger_act[0]]
+    # ee control maps the gripper command g to 0.5 (g + 1) finger_max: now -1 -> 0; one decision late: 0 -> half
+    assert fingers.tolist() == pytest.approx([0.0, 0.5 * env.finger_max, 0.0, 0.5 * env.finger_max])
+    env.step(close)
+    assert env.sim.ctrl[:, env.finger_act[0]].tolist() == pytest.approx([0.0] * 4)
