@@ -34,6 +34,52 @@ def knock_cube_off(env, world: int) -> None:
     env.sim.set_state(qpos)
 
 
+def place_cube(env, pos, yaw=0.0):
+    """Put every world's cube at pos (m) with yaw (rad), at rest, and recompute kinematics and geometry."""
+    import math
+
+    import torch
+
+    c = env.cube_qadr
+    qpos, qvel = env.sim.qpos.clone(), env.sim.qvel.clone()
+    qpos[:, c : c + 3] = torch.as_tensor(pos, dtype=torch.float)
+    qpos[:, c + 3 : c + 7] = torch.tensor([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
+    qvel[:, env.cube_vadr : env.cube_vadr + 6] = 0.0
+    env.sim.set_state(qpos, qvel)
+    env._compute_derived()
+
+
+def closing_axis_yaw(env) -> float:
+    """Yaw (rad) of world 0's finger closing axis (the grip site's y axis): a cube at this yaw is square to the pads."""
+    import torch
+
+    y_axis = env.sim.site_xmat[0, env.site_ids["grip_site"]].reshape(3, 3)[:, 1]
+    return float(torch.atan2(y_axis[1], y_axis[0]))
+
+
+def ee_action_towards(env, target, grip):
+    """Proportional end-effector command towards target (m) with a gripper command in [-1, 1]."""
+    import torch
+
+    a = torch.zeros(env.num_envs, 7)
+    a[:, 0:3] = torch.clamp((target - env.geo.grip_pos) / env.cfg.control.pos_scale, -1.0, 1.0)
+    a[:, 6] = grip
+    return a
+
+
+def grasp_script(cube, lift: float = 0.10) -> list:
+    """The scripted grasp of a cube at rest below the grip site: (target m, gripper command, decisions) phases of
+    hovering above it, descending open, closing, and lifting by `lift`."""
+    import torch
+
+    return [
+        (cube + torch.tensor([0, 0, 0.12]), 1.0, 60),
+        (cube, 1.0, 60),
+        (cube, -1.0, 25),
+        (cube + torch.tensor([0, 0, lift]), -1.0, 50),
+    ]
+
+
 def run_script(script, *args, log_dir, timeout=300, device="cpu"):
     """Run scripts/<script> in a subprocess with GRASP_GYM_LOG_DIR=log_dir (train.py and play.py on device);
     returns the CompletedProcess."""

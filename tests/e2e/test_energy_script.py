@@ -43,19 +43,14 @@ def trained_pair(tmp_path_factory):
     return log_dir
 
 
+def _measure(log_dir, *extra):
+    """energy.py --task on the trained pair: 4 envs, 3 decisions."""
+    args = ["--task", "franka_grasp_snn", "--device", "cpu", "--num_envs", "4", "--steps", "3", *extra]
+    return _run("energy.py", *args, log_dir=log_dir)
+
+
 def test_energy_of_trained_policies(trained_pair):
-    p = _run(
-        "energy.py",
-        "--task",
-        "franka_grasp_snn",
-        "--device",
-        "cpu",
-        "--num_envs",
-        "4",
-        "--steps",
-        "3",
-        log_dir=trained_pair,
-    )
+    p = _measure(trained_pair)
     assert p.returncode == 0, p.stderr[-2000:]
     assert "Paper convention" in p.stdout and "SOP" in p.stdout
     (run,) = os.listdir(os.path.join(trained_pair, "franka_grasp_snn"))
@@ -70,33 +65,10 @@ def test_energy_of_trained_policies(trained_pair):
     assert os.path.isfile(os.path.join(trained_pair, "franka_grasp_snn", run, "energy.md"))
     # a log root outside the repository is left out of the report: <experiment>/<run>/<checkpoint>
     assert out["snn_checkpoint"].startswith(f"franka_grasp_snn/{run}/model_") and out["snn_checkpoint"].endswith(".pt")
-    again = _run(
-        "energy.py",
-        "--task",
-        "franka_grasp_snn",
-        "--device",
-        "cpu",
-        "--num_envs",
-        "4",
-        "--steps",
-        "3",
-        log_dir=trained_pair,
-    )  # the tables exist: not measured again, not replaced
+    again = _measure(trained_pair)  # the tables exist: not measured again, not replaced
     assert again.returncode == 2 and "energy.md exists: pass --force to replace it" in again.stderr
-    int8 = _run(
-        "energy.py",
-        "--task",
-        "franka_grasp_snn",
-        "--device",
-        "cpu",
-        "--num_envs",
-        "4",
-        "--steps",
-        "3",
-        "--quantize",
-        "int8",
-        log_dir=trained_pair,
-    )  # int8 weights priced at int8 energies, in files of their own beside the float32 ones
+    # int8 weights priced at int8 energies, in files of their own beside the float32 ones
+    int8 = _measure(trained_pair, "--quantize", "int8")
     assert int8.returncode == 0, int8.stderr[-2000:]
     with open(os.path.join(trained_pair, "franka_grasp_snn", run, "energy_int8.json")) as f:
         out8 = json.load(f)

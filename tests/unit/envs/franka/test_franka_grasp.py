@@ -1,11 +1,10 @@
 """The Franka grasp task on the CPU: reward terms by hand, delta observation, IK, a scripted grasp, termination."""
 
 import dataclasses
-import math
 
 import pytest
 import torch
-from helpers import knock_cube_off
+from helpers import closing_axis_yaw, ee_action_towards, grasp_script, knock_cube_off, place_cube
 
 
 def _geometry_with(env, **fields):
@@ -59,23 +58,12 @@ def test_task_pose_and_penalty_by_hand(grasp_env, coeffs):
     assert torch.allclose(env._reward_pose_penalty(), torch.full((8,), -0.3), atol=1e-6)
 
 
-def _place_cube(env, pos, yaw=0.0):
-    """Put every world's cube at pos (m) with yaw (rad), at rest, and recompute kinematics and geometry."""
-    c = env.cube_qadr
-    qpos, qvel = env.sim.qpos.clone(), env.sim.qvel.clone()
-    qpos[:, c : c + 3] = torch.as_tensor(pos, dtype=torch.float)
-    qpos[:, c + 3 : c + 7] = torch.tensor([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
-    qvel[:, env.cube_vadr : env.cube_vadr + 6] = 0.0
-    env.sim.set_state(qpos, qvel)
-    env._compute_derived()
-
-
 def test_delta_observation_is_cube_minus_grip_site(grasp_env):
     env = grasp_env
     env.reset()
     grip = env.sim.site_xpos[:, env.site_ids["grip_site"]].clone()
     offset = torch.tensor([0.03, 0.04, -0.05])
-    _place_cube(env, grip[0] + offset)
+    place_cube(env, grip[0] + offset)
     obs = env.compute_observations()
     layout = {name: (a, b) for name, a, b in env.obs_builder.layout(env._observation_terms())}
     a, b = layout["delta"]
@@ -103,34 +91,17 @@ def test_ee_delta_moves_the_grip_site_by_that_delta(grasp_env):
     env.reset()
 
 
-def _ee_action_towards(env, target, grip):
-    """Proportional end-effector command towards target (m) with a gripper command in [-1, 1]."""
-    a = torch.zeros(env.num_envs, 7)
-    a[:, 0:3] = torch.clamp((target - env.geo.grip_pos) / env.cfg.control.pos_scale, -1.0, 1.0)
-    a[:, 6] = grip
-    return a
-
-
 def test_scripted_grasp_sets_grasped_then_lifted(grasp_env, monkeypatch):
     env = grasp_env
     monkeypatch.setattr(env.cfg.init_state, "joint_noise", 0.0)
     env.reset()
-    # turn the cube so its faces are square to the fingers' closing axis (the grip site's y axis)
-    y_axis = env.sim.site_xmat[0, env.site_ids["grip_site"]].reshape(3, 3)[:, 1]
-    cube_yaw = float(torch.atan2(y_axis[1], y_axis[0]))
     cube = torch.tensor([0.5, 0.0, env.cube_rest_z])
-    _place_cube(env, cube, cube_yaw)
+    place_cube(env, cube, closing_axis_yaw(env))  # faces square to the fingers' closing axis
     assert torch.all(env.geo.eps_xy < 1e-3)
-    phases = [
-        (cube + torch.tensor([0, 0, 0.12]), 1.0, 60),
-        (cube, 1.0, 60),
-        (cube, -1.0, 25),
-        (cube + torch.tensor([0, 0, 0.10]), -1.0, 50),
-    ]
     grasped_seen = torch.zeros(8, dtype=torch.bool)
-    for target, grip, steps in phases:
+    for target, grip, steps in grasp_script(cube):
         for _ in range(steps):
-            env.step(_ee_action_towards(env, target, grip))
+            env.step(ee_action_towards(env, target, grip))
             grasped_seen |= env.geo.grasped
     assert grasped_seen.all(), "closing on the cube must register as grasped in every world"
     assert env.geo.grasped.all() and env.geo.lifted.all()

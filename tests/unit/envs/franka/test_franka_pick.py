@@ -5,7 +5,7 @@ import math
 
 import pytest
 import torch
-from helpers import make_cpu_env
+from helpers import closing_axis_yaw, ee_action_towards, grasp_script, make_cpu_env, place_cube
 
 TASK = "franka_pick_snn"
 NUM_ENVS = 4
@@ -54,41 +54,20 @@ def test_goal_observation_and_reward_by_hand(pick_env):
     env.reset()
 
 
-def _ee_action_towards(env, target, grip):
-    """Proportional end-effector command towards target (m) with a gripper command in [-1, 1]."""
-    a = torch.zeros(env.num_envs, 7)
-    a[:, 0:3] = torch.clamp((target - env.geo.grip_pos) / env.cfg.control.pos_scale, -1.0, 1.0)
-    a[:, 6] = grip
-    return a
-
-
 def test_success_needs_the_cube_held_within_the_tolerance_of_the_goal(pick_env, monkeypatch):
     env = pick_env
     monkeypatch.setattr(env.cfg.init_state, "joint_noise", 0.0)
     env.reset()
-    y_axis = env.sim.site_xmat[0, env.site_ids["grip_site"]].reshape(3, 3)[:, 1]
-    yaw = float(torch.atan2(y_axis[1], y_axis[0]))
-    cube = torch.tensor([0.5, 0.0, env.cube_rest_z])  # square to the fingers, below the grip site
-    qpos = env.sim.qpos.clone()
-    c = env.cube_qadr
-    qpos[:, c : c + 3] = cube
-    qpos[:, c + 3 : c + 7] = torch.tensor([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
-    env.sim.set_state(qpos)
-    env._compute_derived()
-    lifted = cube + torch.tensor([0.0, 0.0, 0.10])
-    env.goal_pos.copy_(lifted + torch.tensor([0.0, 0.0, 0.04]))  # 4 cm above where the script lifts to
-    for target, grip, steps in [
-        (cube + torch.tensor([0, 0, 0.12]), 1.0, 60),
-        (cube, 1.0, 60),
-        (cube, -1.0, 25),
-        (lifted, -1.0, 50),
-    ]:
+    cube = torch.tensor([0.5, 0.0, env.cube_rest_z])
+    place_cube(env, cube, closing_axis_yaw(env))  # square to the fingers, below the grip site
+    env.goal_pos.copy_(cube + torch.tensor([0.0, 0.0, 0.14]))  # 4 cm above where the script lifts to
+    for target, grip, steps in grasp_script(cube, lift=0.10):
         for _ in range(steps):
-            env.step(_ee_action_towards(env, target, grip))
+            env.step(ee_action_towards(env, target, grip))
     assert env.grasp_success.all() and torch.all(env.goal_distance() > 0.03)
     assert not env.pick_success.any()  # held, but 4 cm from the goal: no success
     for _ in range(40):
-        env.step(_ee_action_towards(env, env.goal_pos, -1.0))  # the held cube sits at the grip site
+        env.step(ee_action_towards(env, env.goal_pos, -1.0))  # the held cube sits at the grip site
     assert torch.all(env.goal_distance() < env.cfg.rewards.goal_tolerance)
     assert env.pick_success.all() and torch.all(env.time_to_pick > 195)
     env.reset()  # the outcome reaches the evaluation before the reset clears it
