@@ -68,8 +68,8 @@ class DomainRandomizer:
             self._check_kind(entry, pairs, mjm)
             self.ids[entry] = list(pairs)
             self.ranges[entry] = torch.tensor(list(pairs.values()), dtype=torch.float, device=device).reshape(-1, 2)
-        self.max_delay = _checked_range("action_delay", cfg.action_delay, integer=True)[1]
-        self.delay_range = cfg.action_delay
+        self.delay_range = _checked_range("action_delay", cfg.action_delay, integer=True)
+        self.max_delay = self.delay_range[1]
         # the model's own values: factors and ratios apply to these
         self.fields = {f: sim.model_field(f) for f in per_world_fields(cfg)}  # (num_worlds, ...) views
         self.nominal = {f: view[0].clone() for f, view in self.fields.items()}
@@ -143,7 +143,7 @@ class DomainRandomizer:
                 torch.where(m, rng[:, 0] + u * (rng[:, 1] - rng[:, 0]), self.values[entry], out=self.values[entry])
         if self.max_delay > 0:
             low, high = self.delay_range
-            draw = torch.randint(int(low), int(high) + 1, (self.n,), device=self.device)
+            draw = torch.randint(low, high + 1, (self.n,), device=self.device)
             torch.where(mask, draw, self.delay, out=self.delay)
             self.history.masked_fill_(mask.view(1, -1, 1), 0.0)  # a new episode has no past commands
         self.write()
