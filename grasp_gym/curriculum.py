@@ -19,9 +19,20 @@ class Curriculum:
     env can record it in a CUDA graph); every tensor is updated in place for the same reason. BaseTask owns it.
     """
 
-    def __init__(self, cfg: Any, term_names: Sequence[str], num_envs: int, device: str | torch.device = "cpu"):
-        """Build the schedule from cfg (BaseTaskCfg.curriculum instance or None = disabled) for term_names."""
+    def __init__(
+        self,
+        cfg: Any,
+        term_names: Sequence[str],
+        num_envs: int,
+        device: str | torch.device = "cpu",
+        switched_off: Sequence[str] = (),
+    ):
+        """Build the schedule from cfg (BaseTaskCfg.curriculum instance or None = disabled) for term_names.
+
+        switched_off: terms the task has but whose scale is 0 (e.g. --set rewards.scales.goal=0): the stages and the
+        dead zone may name them, and those entries are skipped; a name in neither list is an error (a typo)."""
         self.term_names = list(term_names)
+        known = set(self.term_names) | set(switched_off)
         self.num_envs = int(num_envs)
         self.device = torch.device(device)
         self.enabled = bool(getattr(cfg, "enabled", False))
@@ -46,9 +57,10 @@ class Curriculum:
             self.until.append(math.inf if until is None else int(until))
             row = [1.0] * n_terms  # a term a stage does not name keeps weight 1.0
             for name, w in stage.get("weights", {}).items():
-                if name not in self._index:
+                if name not in known:
                     raise ValueError(f"curriculum stage {k}: unknown reward term '{name}' (terms: {self.term_names})")
-                row[self._index[name]] = float(w)
+                if name in self._index:
+                    row[self._index[name]] = float(w)
             rows.append(row)
         if any(b <= a for a, b in zip(self.until, self.until[1:])):
             raise ValueError(f"curriculum until_step values must increase: {self.until}")
@@ -72,9 +84,10 @@ class Curriculum:
         if self.dz_enabled:
             for attr_terms, attr_gain in (("align_terms", "align_gain"), ("grasp_terms", "grasp_gain")):
                 for name in getattr(dz, attr_terms):
-                    if name not in self._index:
+                    if name not in known:
                         raise ValueError(f"dead_zone.{attr_terms}: unknown reward term '{name}'")
-                    gains[self._index[name]] *= float(getattr(dz, attr_gain))
+                    if name in self._index:
+                        gains[self._index[name]] *= float(getattr(dz, attr_gain))
         self.dz_gains = torch.tensor(gains, dtype=torch.float32, device=self.device)[:, None]  # [n_terms, 1]
 
         # per-env dead-zone state (reset with the episode)

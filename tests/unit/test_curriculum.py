@@ -204,8 +204,27 @@ def test_disabled_gives_constant_ones(cfg):
 def test_unknown_term_and_bad_stage_order_raise():
     cfg = make_cfg()
     cfg.stages = [{"until_step": None, "weights": {"typo": 2.0}}]
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="unknown reward term 'typo'"):
         Curriculum(cfg, TERMS, 1, "cpu")
+    with pytest.raises(ValueError, match="unknown reward term 'typo'"):
+        Curriculum(cfg, TERMS, 1, "cpu", switched_off=["goal"])
     cfg.stages = [{"until_step": 10, "weights": {}}, {"until_step": 5, "weights": {}}, {"until_step": None}]
     with pytest.raises(ValueError):
         Curriculum(cfg, TERMS, 1, "cpu")
+
+
+def test_a_switched_off_term_may_be_named_and_is_skipped():
+    """A term scaled to 0 (dropped from the reward) may stay in the stages and the dead zone; the others keep
+    their weights."""
+    cfg = make_cfg()
+    cfg.stages = [
+        {"until_step": 10, "weights": {TERMS[0]: 0.5, "goal": 0.3}},
+        {"until_step": None, "weights": {TERMS[0]: 2.0, "goal": 1.0}},
+    ]
+    cfg.dead_zone.enabled = True
+    cfg.dead_zone.grasp_terms = ["task", "goal"]
+    cur = Curriculum(cfg, TERMS, 1, "cpu", switched_off=["goal"])
+    assert at_step(cur, 0)[TERMS[0]] == [0.5] and at_step(cur, 20)[TERMS[0]] == [2.0]
+    assert set(at_step(cur, 20)) == set(TERMS)
+    gains = dict(zip(TERMS, cur.dz_gains.flatten().tolist()))
+    assert gains == {"prox_align": 1.5, "grip_geom": 1.5, "task": 0.5, "pose": 1.0, "pose_penalty": 1.0}

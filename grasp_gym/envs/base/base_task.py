@@ -93,7 +93,7 @@ class BaseTask(TaskHooks, VecEnv):
         self._prepare_reward_function()
         curriculum = cfg.curriculum
         self.curriculum = (
-            Curriculum(curriculum, list(self.reward_scales), n, dev)
+            Curriculum(curriculum, list(self.reward_scales), n, dev, self.switched_off_terms)
             if curriculum.enabled or curriculum.dead_zone.enabled
             else None
         )
@@ -284,6 +284,7 @@ class BaseTask(TaskHooks, VecEnv):
         """Find a _reward_<name> method for every non-zero scale (legged_gym's discovery by name)."""
         scales = public_fields(self.cfg.rewards.scales)
         self.reward_scales = {k: float(v) for k, v in scales.items() if v != 0}
+        self.switched_off_terms = [k for k, v in scales.items() if v == 0]
         self.reward_functions = {}
         for name in self.reward_scales:
             fn = getattr(self, f"_reward_{name}", None)
