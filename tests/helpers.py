@@ -163,22 +163,25 @@ def nir_chain(graph) -> list[str]:
 def simulate_nir(graph, x: np.ndarray, steps: int, dt: float) -> dict[str, np.ndarray]:
     """Independent interpreter from NIR's published equations, forward Euler at dt; returns per-node traces [T, B, n].
 
+    x: the Input, [B, n] held constant over the steps, or one frame per step [steps, B, n] (spike input).
     LIF/LI: tau dv/dt = (v_leak − v) + r I  →  v += dt/tau (v_leak − v + r I); LIF spikes z = (v > v_threshold),
     then v = v_reset where z. I: dv/dt = r I → v += dt r I. Affine: W x + b. Nodes run in edge order each step
     (a chain, no delays); all states start at 0. Also records the LIF pre-reset membrane as '<name>.v'.
     """
     import nir
 
+    frames = x if x.ndim == 3 else [x] * steps
+    assert len(frames) == steps, f"{len(frames)} input frames for {steps} steps"
     chain = nir_chain(graph)
     state = {n: 0.0 for n in chain}
     trace = {n: [] for n in chain}
     pre = {}
-    for _ in range(steps):
+    for frame in frames:
         y = None
         for name in chain:
             node = graph.nodes[name]
             if isinstance(node, nir.Input):
-                y = x
+                y = frame
             elif isinstance(node, nir.Affine):
                 y = y @ node.weight.astype(np.float64).T + node.bias
             elif isinstance(node, (nir.LIF, nir.LI)):
@@ -204,10 +207,11 @@ def simulate_nir(graph, x: np.ndarray, steps: int, dt: float) -> dict[str, np.nd
     return out
 
 
-def nir_actions(graph, obs) -> tuple[np.ndarray, dict]:
-    """Run the graph for T_snn steps and apply the readout rule from its metadata."""
+def nir_actions(graph, inputs) -> tuple[np.ndarray, dict]:
+    """Run the graph for T_snn steps on inputs (observations [B, n], or spike frames [T_snn, B, n]) and apply the
+    readout rule from its metadata."""
     meta = graph.metadata
-    traces = simulate_nir(graph, obs.double().numpy(), int(meta["T_snn"]), float(meta["dt"]))
+    traces = simulate_nir(graph, inputs.double().numpy(), int(meta["T_snn"]), float(meta["dt"]))
     out = traces["output"]
     actions = out.mean(0) if meta["readout"] == "mean" and not meta["readout_in_graph"] else out[-1]
     return actions, traces

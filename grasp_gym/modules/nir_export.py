@@ -2,8 +2,12 @@
 
 Graph: Input → obs_norm (Affine) → fc_in (Affine) → lif (LIF) → fc_out (Affine) → li (LI) [→ mean (I)] → Output.
 Our per-step update v ← v + λ(−v + R·I) is the forward-Euler step (dt) of NIR's τ dv/dt = (v_leak − v) + R·I with
-τ = dt/λ, v_leak = 0. How to run the graph (T_snn steps per decision, constant input, states reset to 0 per
+τ = dt/λ, v_leak = 0. How to run the graph (T_snn steps per decision, the input per step, states reset to 0 per
 decision, which step/average to read) is stored in the graph metadata. Derivation and caveats: docs/nir.md.
+
+encoder="lcc": the graph starts at the spikes, Input → fc_in → ..., as a chip receives them. Normalizing and latency
+coding the observation is the host's sensor stage (lcc_input_frames); no NIR node computes an input-dependent spike
+time, and at this boundary nothing has to: the metadata carries its numbers (normalizer, bounds, rule) instead.
 """
 
 from __future__ import annotations
@@ -45,6 +49,41 @@ def _normalizer_affine(normalizer: nn.Module, obs_dim: int) -> tuple[np.ndarray,
     return np.diag(scale.numpy()).astype(np.float32), (-mean * scale).numpy().astype(np.float32)
 
 
+LCC_RULE = (
+    "x_norm = (x - obs_norm_mean) / obs_norm_std_eps for the raw observation x; "
+    "t_i = floor((1 - clip((x_norm - encoder_low) / (encoder_high - encoder_low), 0, 1)) * (T_snn - 1)); "
+    "the Input's frame at step t (t = 0 ... T_snn - 1) is 1 at input i where t == t_i, else 0: one spike per input "
+    "per decision. Computed in float32 this gives the trained model's frames bit for bit"
+)
+
+
+def _lcc_input_metadata(model: nn.Module, obs_dim: int) -> dict:
+    """The numbers a host needs to make an LCC graph's input frames from the raw observation (LCC_RULE). The
+    normalizer's mean and std + eps are float32 as its forward computes them, so the rule in float32 is exact."""
+    norm, encoder = model.obs_normalizer, model.mlp.encoder
+    if isinstance(norm, nn.Identity):
+        mean, std_eps = np.zeros(obs_dim, dtype=np.float32), np.ones(obs_dim, dtype=np.float32)
+    else:
+        mean, std_eps = _np(norm._mean.flatten()), _np((norm._std + norm.eps).flatten())
+    return {
+        "obs_norm_mean": mean,
+        "obs_norm_std_eps": std_eps,
+        "encoder_low": _np(encoder.low),
+        "encoder_high": _np(encoder.high),
+        "encoder_rule": LCC_RULE,
+    }
+
+
+def lcc_input_frames(model: nn.Module, obs: torch.Tensor) -> torch.Tensor:
+    """The input of an encoder="lcc" model's NIR graph, made on the host: spike frames [T_snn, B, N0] in {0, 1} (frame
+    t feeds SNN step t) of the raw concatenated observations obs [B, N0], by the model's own normalizer and encoder."""
+    encoder = getattr(getattr(model, "mlp", None), "encoder", None)
+    if encoder is None:
+        raise ValueError("lcc_input_frames needs an encoder='lcc' model; a direct graph takes the observation itself.")
+    with torch.no_grad():
+        return encoder(model.obs_normalizer(obs))
+
+
 def _output_rows(model: nn.Module) -> tuple[slice, str]:
     """Rows of fc_out that form the deterministic output, and a one-word description of it."""
     from rsl_rl.modules.distribution import GaussianDistribution, HeteroscedasticGaussianDistribution
@@ -84,11 +123,6 @@ def check_nir_exportable(model: nn.Module) -> None:
     net = getattr(model, "mlp", None)
     if not isinstance(net, SpikingNetwork) or not hasattr(model, "obs_normalizer"):
         raise TypeError(f"export_nir needs a grasp_gym SpikingModel, got {type(model).__name__}.")
-    if net.use_lcc:
-        raise NIRExportError(
-            "encoder='lcc' is not expressible: NIR has no latency-encoder node, and the spike time "
-            "⌊(1 − clip(x̂))(T−1)⌋ is an input-dependent delay that no NIR node computes. Train with encoder='direct'."
-        )
     if net.lif.subtract_reset:
         raise NIRExportError(
             "reset='subtract' is not expressible: NIR's LIF always resets to the constant v_reset "
@@ -127,6 +161,8 @@ def export_nir(
     its membrane is exactly the LI state; the action is then read from that membrane (the metadata says how).
     weight_bits: store fc_in and fc_out as integers of that many bits (modules/quantize.py) with each layer's scale
     moved into the next neurons' r, so the graph computes the quantized network exactly (None: float weights).
+    An encoder="lcc" model's graph has no obs_norm: its Input takes at step t the spike frame t of lcc_input_frames,
+    and the metadata holds what makes those frames from the raw observation (obs_norm_*, encoder_*, encoder_rule).
     """
     nir = _require_nir()
     check_nir_exportable(model)
@@ -152,11 +188,12 @@ def export_nir(
     def full(n: int, value: float) -> np.ndarray:
         return np.full(n, value, dtype=np.float32)
 
-    norm_w, norm_b = _normalizer_affine(model.obs_normalizer, n_in)
     # Order matters only for readability: nir.read returns nodes sorted by name, follow the edges instead
-    nodes = {
-        "input": nir.Input(input_type=np.array([n_in])),
-        "obs_norm": nir.Affine(weight=norm_w, bias=norm_b),
+    nodes = {"input": nir.Input(input_type=np.array([n_in]))}
+    if not net.use_lcc:  # an LCC graph's input is already spikes of the normalized observation (host side)
+        norm_w, norm_b = _normalizer_affine(model.obs_normalizer, n_in)
+        nodes["obs_norm"] = nir.Affine(weight=norm_w, bias=norm_b)
+    nodes |= {
         "fc_in": nir.Affine(weight=w_in, bias=b_in),
         # λ = dt/τ; hard reset v ← 0; v_leak = 0 (our leak pulls towards 0)
         "lif": nir.LIF(
@@ -201,6 +238,16 @@ def export_nir(
         readout, rule = "mean", "the Output at step T_snn (the integrator, = mean over the T_snn LI states)"
     else:
         readout, rule = "mean", "the mean over the T_snn steps of the Output (the LI state); NIR has no time-mean node"
+    groups = f"concatenated raw observation groups {','.join(getattr(model, 'obs_groups', []))} ({n_in} values)"
+    if net.use_lcc:
+        input_desc = (
+            f"spike frames of {n_in} inputs in {{0, 1}}, frame t at SNN step t (not held constant): the latency code "
+            f"(encoder_rule) of the {groups}, normalized on the host (obs_norm_mean, obs_norm_std_eps)"
+        )
+        input_rule = "feed the Input at step t the spike frame t (encoder_rule; not held constant) over T_snn steps"
+    else:
+        input_desc = f"{groups}, normalized inside the graph (obs_norm)"
+        input_rule = "hold the input constant for T_snn steps"
     metadata = {
         "source": "grasp_gym SpikingModel (rsl-rl-lib 5), exported by grasp_gym.modules.nir_export",
         "dt": float(dt),
@@ -218,18 +265,20 @@ def export_nir(
         ),
         "output": output_kind,
         "simulation": (
-            "per decision: reset every state (LIF v, LI u, integrator) to 0, hold the input constant for T_snn "
-            "steps of forward Euler with step dt, v += dt/tau*(v_leak - v + r*I); each step evaluates the nodes in "
-            "edge order with no delay (spikes of step t drive the LI at step t)"
+            f"per decision: reset every state (LIF v, LI u, integrator) to 0, {input_rule} of forward Euler with "
+            "step dt, v += dt/tau*(v_leak - v + r*I); each step evaluates the nodes in edge order with no delay "
+            "(spikes of step t drive the LI at step t)"
         ),
         "spike_condition": (
             "trained model spikes at v >= v_threshold, NIR at v > v_threshold: they differ only when v equals "
             "v_threshold exactly"
         ),
-        "input_desc": f"concatenated raw observation groups {','.join(getattr(model, 'obs_groups', []))} "
-        f"({n_in} values), normalized inside the graph (obs_norm)",
+        "encoder": "lcc" if net.use_lcc else "direct",
+        "input_desc": input_desc,
         "action_clipping": "none in the policy (the environment clips actions, as for the JIT/ONNX exports)",
     }
+    if net.use_lcc:
+        metadata |= _lcc_input_metadata(model, n_in)
     if weight_bits is not None:
         metadata["weight_bits"] = int(weight_bits)  # HDF5 stores no None: the key is there for integer weights only
     graph = nir.NIRGraph(nodes=nodes, edges=edges, metadata=metadata)

@@ -1,4 +1,5 @@
-"""NIR export: round trip through nir.write/nir.read and an independent NIR interpreter, refusals, missing nir."""
+"""NIR export: round trip through nir.write/nir.read and an independent NIR interpreter (observation or LCC spike
+input), refusals, missing nir."""
 
 import sys
 import types
@@ -10,7 +11,8 @@ from helpers import nir_actions, nir_chain, simulate_nir
 from rsl_rl.models import MLPModel
 from tensordict import TensorDict
 
-from grasp_gym.modules.nir_export import NIRExportError, export_nir, export_runner_nir
+from grasp_gym.modules.nir_export import NIRExportError, export_nir, export_runner_nir, lcc_input_frames
+from grasp_gym.modules.quantize import quantized_copy
 from grasp_gym.modules.spiking import SpikingModel
 
 nir = pytest.importorskip("nir")
@@ -88,6 +90,7 @@ def test_file_node_types_parameters_and_metadata(tmp_path, capsys):
     assert np.count_nonzero(norm.weight - np.diag(np.diag(norm.weight))) == 0
     meta = graph.metadata
     assert meta["T_snn"] == 5 and meta["dt"] == 2e-3 and meta["readout"] == "mean" and not meta["readout_in_graph"]
+    assert meta["encoder"] == "direct" and "hold the input constant" in meta["simulation"]
     assert "v >= v_threshold" in meta["spike_condition"]
 
 
@@ -107,7 +110,6 @@ def test_integrator_readout_node(tmp_path):
 @pytest.mark.parametrize(
     "kwargs,match",
     [
-        ({"encoder": "lcc"}, "latency-encoder"),
         ({"reset": "subtract"}, "subtract"),
         ({"dist": "BetaDistribution"}, "BetaDistribution"),
     ],
@@ -164,3 +166,57 @@ def test_a_lif_readout_is_the_li_export_for_targets_without_li(tmp_path, readout
         np.testing.assert_allclose(membrane, model(obs).numpy(), atol=1e-5, rtol=0)
     with pytest.raises(NIRExportError, match="mean_as_integrator integrates the readout's output"):
         export_nir(model, tmp_path / "x.nir", readout_node="lif", mean_as_integrator=True, verbose=False)
+
+
+LCC = {"encoder": "lcc", "lam": 0.3, "resistance": 1.5, "v_threshold": 0.8, "snn_timesteps": 6}
+
+
+@pytest.mark.parametrize(
+    "readout,readout_node,weight_bits",
+    [("mean", "li", None), ("last", "li", 8), ("mean", "lif", None), ("mean", "lif", 8)],
+)
+def test_an_lcc_graph_takes_the_spike_frames_and_computes_the_model(tmp_path, readout, readout_node, weight_bits):
+    """encoder='lcc': the graph starts at the spikes (no obs_norm); fed frame t at step t it spikes as the model
+    and gives its actions (int8: the quantized model's)."""
+    model, obs = _model(readout=readout, **LCC)
+    export_nir(model, tmp_path / "lcc.nir", readout_node=readout_node, weight_bits=weight_bits, verbose=False)
+    graph = nir.read(tmp_path / "lcc.nir")
+    assert [type(graph.nodes[n]).__name__ for n in nir_chain(graph)] == (
+        ["Input", "Affine", "LIF", "Affine", "LIF" if readout_node == "lif" else "LI", "Output"]
+    )
+    assert list(graph.nodes["input"].input_type["input"]) == [N0]
+    frames = lcc_input_frames(model, obs["policy"])
+    assert frames.shape == (6, B, N0) and torch.equal(frames.sum(0), torch.ones(B, N0))  # one spike per input
+    actions, traces = nir_actions(graph, frames)
+    if readout_node == "lif":
+        assert not traces["li"].any()
+        actions = traces["li.v"].mean(0)  # the membrane, as the metadata's readout_rule says
+    reference = quantized_copy(model, bits=weight_bits)[0] if weight_bits else model
+    with torch.no_grad():
+        spikes = reference.mlp.hidden_spikes(reference.obs_normalizer(obs["policy"])).numpy()
+        expected = reference(obs).numpy()
+    assert 0.02 < spikes.mean() < 0.9  # the spike match below is not trivial
+    assert np.array_equal(traces["lif"], spikes)
+    assert np.abs(traces["lif.v"] - 0.8).min() > 1e-6  # no membrane within rounding of the threshold
+    np.testing.assert_allclose(actions, expected, atol=1e-5, rtol=0)
+
+
+def test_the_lcc_metadata_makes_the_frames_with_numpy_alone(tmp_path):
+    """A foreign host needs only the file: its numbers and rule give lcc_encode's frames bit for bit (float32)."""
+    low, high = np.linspace(-3.0, -1.0, N0), np.linspace(1.0, 2.5, N0)  # per-input bounds, some inputs clipped
+    model, obs = _model(**{**LCC, "encoder_low": low.tolist(), "encoder_high": high.tolist()})
+    export_nir(model, tmp_path / "lcc.nir", verbose=False)
+    graph = nir.read(tmp_path / "lcc.nir")
+    meta, steps = graph.metadata, int(graph.metadata["T_snn"])
+    assert "obs_norm" not in graph.nodes and meta["encoder"] == "lcc"
+    assert "not held constant" in meta["input_desc"] and "spike frame t" in meta["simulation"]
+    x = obs["policy"].numpy()  # float32, raw
+    x_norm = (x - meta["obs_norm_mean"]) / meta["obs_norm_std_eps"]
+    x_hat = np.clip((x_norm - meta["encoder_low"]) / (meta["encoder_high"] - meta["encoder_low"]), 0, 1)
+    spike_step = np.floor((1 - x_hat) * (steps - 1))
+    frames = (np.arange(steps)[:, None, None] == spike_step).astype(np.float32)
+    assert x_norm.dtype == np.float32 and len(np.unique(spike_step)) == steps  # float32; spikes at every step
+    np.testing.assert_array_equal(frames, lcc_input_frames(model, obs["policy"]).numpy())
+    np.testing.assert_allclose(meta["encoder_low"], low, rtol=1e-6)
+    with pytest.raises(ValueError, match="encoder='lcc'"):
+        lcc_input_frames(_model()[0], obs["policy"])
