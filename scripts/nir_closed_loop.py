@@ -2,7 +2,8 @@
 our policy on recorded observations, and the grasp success of all three on the same episodes (extra 'snntorch').
 
     python scripts/nir_closed_loop.py                       # the three pretrained SNN + CRL policies
-    python scripts/nir_closed_loop.py --checkpoint_path FILE [FILE ...] [--episodes 1000] [--observations 10000]
+    python scripts/nir_closed_loop.py --checkpoints FILE [FILE ...] [--episodes 1000] [--observations 10000]
+    python scripts/nir_closed_loop.py --task franka_grasp_snn_lcc --checkpoints FILE  # LCC: snnTorch gets spike frames
 
 Writes nir_closed_loop.json (and the NIR files it made) under $GRASP_GYM_LOG_DIR/nir_closed_loop/, or --out; an
 existing result is replaced only with --force.

@@ -5,12 +5,13 @@ episodes."""
 from __future__ import annotations
 
 import os
+from functools import partial
 
 import torch
 
 from grasp_gym.eval.evaluation import evaluate_policy
 from grasp_gym.eval.snntorch_policy import SNNTORCH_DT, SnnTorchPolicy
-from grasp_gym.modules.nir_export import export_nir
+from grasp_gym.modules.nir_export import export_nir, lcc_input_frames
 from grasp_gym.modules.quantize import quantized_copy
 
 
@@ -54,7 +55,8 @@ def closed_loop(env, runner, model, out_dir: str, observations: int, episodes: i
     """Export, load with snnTorch, compare on `observations` recorded observations and on `episodes` episodes
     (the same ones for both policies: the torch RNG is seeded before each evaluation)."""
     path = export_for_snntorch(model, out_dir)
-    outside = SnnTorchPolicy(path, obs_groups=model.obs_groups, device=env.device)
+    frames = partial(lcc_input_frames, model) if model.mlp.use_lcc else None  # LCC: the host makes the spikes
+    outside = SnnTorchPolicy(path, obs_groups=model.obs_groups, device=env.device, input_frames=frames)
     ours = runner.get_inference_policy(device=env.device)
     torch.manual_seed(seed)
     recorded = record_observations(env, ours, observations)

@@ -41,6 +41,7 @@ def test_snntorch_gives_our_actions_on_recorded_observations(trained, tmp_path):
 
 def test_files_snntorch_cannot_run_as_they_are_are_refused(trained, tmp_path):
     from grasp_gym.eval.snntorch_policy import SnnTorchPolicy
+    from grasp_gym.lab.nir_check import export_for_snntorch
     from grasp_gym.modules.nir_export import export_nir
 
     _, _, actor = trained
@@ -50,3 +51,40 @@ def test_files_snntorch_cannot_run_as_they_are_are_refused(trained, tmp_path):
     export_nir(actor, tmp_path / "dt.nir", dt=1e-3, readout_node="lif", verbose=False)
     with pytest.raises(ValueError, match=r"exported with dt = 0\.001 s; snnTorch steps its LIF at 0\.0001 s"):
         SnnTorchPolicy(str(tmp_path / "dt.nir"))
+    with pytest.raises(ValueError, match="takes the observation itself"):  # input_frames is for LCC files
+        SnnTorchPolicy(export_for_snntorch(actor, str(tmp_path)), input_frames=lambda x: x[None])
+
+
+def test_snntorch_runs_an_lcc_policy_on_the_hosts_spike_frames(tmp_path):
+    """encoder='lcc': the file takes spike frames; snnTorch, fed lcc_input_frames one per step, gives our actions."""
+    from functools import partial
+
+    from tensordict import TensorDict
+
+    from grasp_gym.eval.snntorch_policy import SnnTorchPolicy
+    from grasp_gym.lab.nir_check import action_difference, export_for_snntorch
+    from grasp_gym.modules.nir_export import lcc_input_frames
+    from grasp_gym.modules.spiking import SpikingModel
+
+    torch.manual_seed(0)
+    obs = TensorDict({"policy": 1.0 + 2.0 * torch.randn(200, 18)}, batch_size=[200])
+    model = SpikingModel(
+        obs,
+        {"actor": ["policy"]},
+        "actor",
+        7,
+        hidden_dims=[64],
+        obs_normalization=True,
+        distribution_cfg={"class_name": "GaussianDistribution"},
+        encoder="lcc",
+    )
+    model.update_normalization(obs)
+    model.eval()
+    path = export_for_snntorch(model, str(tmp_path))
+    with pytest.raises(ValueError, match="takes LCC spike frames: pass input_frames"):
+        SnnTorchPolicy(path)
+    outside = SnnTorchPolicy(path, input_frames=partial(lcc_input_frames, model))
+    with torch.no_grad():
+        assert model.mlp.hidden_spikes(model.obs_normalizer(obs["policy"])).mean() > 0.02  # the network is active
+    diff = action_difference(model, outside, obs["policy"])
+    assert diff["observations"] == 200 and diff["max_abs_action_diff"] < 1e-5
