@@ -1,6 +1,6 @@
 """Grasp success on fixed held-out cube settings, and the share of the grasps that survive a scripted lift.
 
-    python scripts/robustness.py --task franka_grasp_snn_dr --checkpoint_path FILE [FILE ...] [--episodes 1000]
+    python scripts/robustness.py --task franka_grasp_snn_dr --checkpoints FILE [FILE ...] [--episodes 1000]
 
 Each setting is one fixed world (docs/domain_randomization.md): the task's own randomization is replaced by it, the
 other parameters stay the scene's. Once a world's grasp has held for success.hold_steps decisions, the policy is
