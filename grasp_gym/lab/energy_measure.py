@@ -72,8 +72,10 @@ def energy_rows(
     decisions: int,
     alpha_m: float,
     alpha_a: float,
+    lcc_input: bool = False,
 ):
-    """Paper-convention rows and SOP-convention rows for measured rates."""
+    """Paper-convention rows and SOP-convention rows for measured rates. lcc_input: the SNN takes the LCC spike
+    code (one input spike per decision drives N1 accumulates) instead of a current that W_in x computes once."""
     n0, n1, n2 = sizes
     common = dict(B=batch, T=decisions, N0=n0, N1=n1, N2=n2, alpha_m=alpha_m, alpha_a=alpha_a)
     paper = [
@@ -86,8 +88,9 @@ def energy_rows(
             t_snn,
             sizes,
             (snn_rates["r_step"],),
-            encoding="direct",
-            label=f"direct, measured rate/step={snn_rates['r_step']:.3f}",
+            encoding="lcc" if lcc_input else "direct",
+            lcc_binary_input=lcc_input,
+            label=f"{'LCC spikes in' if lcc_input else 'direct'}, measured rate/step={snn_rates['r_step']:.3f}",
             **dims,
         ),
         E.sop_ann_energy(sizes, label="dense", **dims),
@@ -129,7 +132,15 @@ def measure_trained_pair(args) -> tuple[dict, str]:
     ann_env, ann, ann_path = _load_policy(ann_task, args.ann_load_run, -1, num_envs, device, False, quantize)
     ann_rates = rollout_rates(ann_env, ann, args.steps)
     paper, sop = energy_rows(
-        snn_rates, ann_rates, sizes, snn.mlp.timesteps, args.batch, decisions, args.alpha_m, args.alpha_a
+        snn_rates,
+        ann_rates,
+        sizes,
+        snn.mlp.timesteps,
+        args.batch,
+        decisions,
+        args.alpha_m,
+        args.alpha_a,
+        snn.mlp.use_lcc,
     )
     md = "\n".join(
         [

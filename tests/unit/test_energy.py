@@ -106,3 +106,16 @@ def test_tables():
     sop = [E.sop_snn_energy(8, (18, 256, 7), (0.31,)), E.sop_ann_energy((18, 256, 7))]
     assert "| SNN |" in E.energy_table_markdown(sop)
     json.dumps(E.energy_table_dict(sop))
+
+
+def test_measured_rows_count_lcc_input_spikes_as_accumulates():
+    """energy_rows of an LCC policy: layer 1 is N0 input spikes x N1 accumulates (no MACs), layer 2 T_snn r N1 N2."""
+    from grasp_gym.lab.energy_measure import energy_rows
+
+    snn, ann = {"r": 0.4, "r_mem": 1.0, "r_step": 0.25}, {"r_in": 0.5, "r_out": 0.3}
+    sizes, t_snn = (4, 10, 3), 8
+    direct = energy_rows(snn, ann, sizes, t_snn, 1, 1, 4.6, 0.9)[1][0]
+    lcc = energy_rows(snn, ann, sizes, t_snn, 1, 1, 4.6, 0.9, lcc_input=True)[1][0]
+    assert (direct.macs, direct.acs) == (40.0, pytest.approx(8 * 0.25 * 10 * 3))
+    assert (lcc.macs, lcc.acs) == (0.0, pytest.approx(4 * 10 + 8 * 0.25 * 10 * 3))
+    assert lcc.per_decision_pj == pytest.approx(100 * 0.9) and lcc.label.startswith("LCC spikes in")
