@@ -40,12 +40,19 @@ def _np(t: torch.Tensor) -> np.ndarray:
     return t.detach().to("cpu", torch.float32).numpy().copy()
 
 
-def _normalizer_affine(normalizer: nn.Module, obs_dim: int) -> tuple[np.ndarray, np.ndarray]:
-    """rsl-rl EmpiricalNormalization (x − mean)/(std + eps) as W = diag(1/(std+eps)), b = −mean/(std+eps)."""
+def _normalizer_stats(normalizer: nn.Module, obs_dim: int, dtype: torch.dtype) -> tuple[torch.Tensor, torch.Tensor]:
+    """mean and std + eps of rsl-rl's EmpiricalNormalization (x − mean)/(std + eps), in dtype on the CPU; 0 and 1
+    without normalization."""
     if isinstance(normalizer, nn.Identity):
-        return np.eye(obs_dim, dtype=np.float32), np.zeros(obs_dim, dtype=np.float32)
-    mean = normalizer._mean.detach().double().cpu().flatten()
-    scale = 1.0 / (normalizer._std.detach().double().cpu().flatten() + normalizer.eps)
+        return torch.zeros(obs_dim, dtype=dtype), torch.ones(obs_dim, dtype=dtype)
+    mean = normalizer._mean.detach().cpu().to(dtype).flatten()
+    return mean, normalizer._std.detach().cpu().to(dtype).flatten() + normalizer.eps
+
+
+def _normalizer_affine(normalizer: nn.Module, obs_dim: int) -> tuple[np.ndarray, np.ndarray]:
+    """The normalizer as W = diag(1/(std+eps)), b = −mean/(std+eps), computed in float64."""
+    mean, std_eps = _normalizer_stats(normalizer, obs_dim, torch.float64)
+    scale = 1.0 / std_eps
     return np.diag(scale.numpy()).astype(np.float32), (-mean * scale).numpy().astype(np.float32)
 
 
@@ -60,14 +67,11 @@ LCC_RULE = (
 def _lcc_input_metadata(model: nn.Module, obs_dim: int) -> dict:
     """The numbers a host needs to make an LCC graph's input frames from the raw observation (LCC_RULE). The
     normalizer's mean and std + eps are float32 as its forward computes them, so the rule in float32 is exact."""
-    norm, encoder = model.obs_normalizer, model.mlp.encoder
-    if isinstance(norm, nn.Identity):
-        mean, std_eps = np.zeros(obs_dim, dtype=np.float32), np.ones(obs_dim, dtype=np.float32)
-    else:
-        mean, std_eps = _np(norm._mean.flatten()), _np((norm._std + norm.eps).flatten())
+    encoder = model.mlp.encoder
+    mean, std_eps = _normalizer_stats(model.obs_normalizer, obs_dim, torch.float32)
     return {
-        "obs_norm_mean": mean,
-        "obs_norm_std_eps": std_eps,
+        "obs_norm_mean": _np(mean),
+        "obs_norm_std_eps": _np(std_eps),
         "encoder_low": _np(encoder.low),
         "encoder_high": _np(encoder.high),
         "encoder_rule": LCC_RULE,
