@@ -27,6 +27,11 @@ SPEEDRUN_FLAGS = [
     {"name": "--eval_episodes", "type": int, "default": 1000, "help": "episodes of every evaluation"},
     {"name": "--eval_seed", "type": int, "default": 12345, "help": "seed of the fixed evaluation episodes"},
     {"name": "--metric", "default": "grasp", "help": "the success flag to time (grasp, lift, reach, ...)"},
+    {
+        "name": "--keep_training",
+        "action": "store_true",
+        "help": "train on after 95 %% up to --max_train_s / max_iterations (a policy for robustness, not a time)",
+    },
     {"name": "--out", "default": None, "help": "folder of the result JSON (default <log root>/speedrun)"},
     {"name": "--force", "action": "store_true", "help": "replace a result of the same day, card, task and seed"},
     {"name": "--summarize", "nargs": "+", "default": None, "metavar": "JSON", "help": "print the table of results"},
@@ -93,6 +98,7 @@ def speedrun(args) -> dict:
         args.eval_episodes,
         args.eval_seed,
         startup,
+        stop_at_last_threshold=not args.keep_training,
     )
     final = evaluate_fixed(eval_env, runner, args.eval_episodes, args.eval_seed)
     steps = run["iterations"] * env.num_envs * train_cfg.runner.num_steps_per_env

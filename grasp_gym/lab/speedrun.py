@@ -78,10 +78,12 @@ def train_with_evaluations(
     episodes: int,
     eval_seed: int,
     startup_s: float,
+    stop_at_last_threshold: bool = True,
 ) -> dict:
-    """Learn in chunks of iterations; after each, evaluate (untimed). Stops once the last threshold is reached, or
-    at max_train_s of training, or max_iterations. Returns the points and the time to each threshold, in seconds of
-    training and from process start (startup_s + training: the evaluations are not counted)."""
+    """Learn in chunks of iterations; after each, evaluate (untimed). Stops once the last threshold is reached
+    (unless stop_at_last_threshold is False), or at max_train_s of training, or max_iterations. Returns the points
+    and the time to each threshold, in seconds of training and from process start (startup_s + training: the
+    evaluations are not counted)."""
     steps_per_iteration = runner.env.num_envs * runner.cfg["num_steps_per_env"]
     points, train_s, done_iterations = [], 0.0, 0
     while done_iterations < max_iterations and train_s < max_train_s:
@@ -108,7 +110,7 @@ def train_with_evaluations(
             f"training ({point['process_s']:.1f} s from start, evaluations excluded); {others}",
             flush=True,
         )
-        if result[metric] >= THRESHOLDS[-1]:
+        if stop_at_last_threshold and result[metric] >= THRESHOLDS[-1]:
             break
     reached = {}
     for threshold in THRESHOLDS:
