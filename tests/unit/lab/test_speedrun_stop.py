@@ -1,0 +1,33 @@
+"""train_with_evaluations stops at the last threshold, unless told to train on (speedrun.py --keep_training)."""
+
+import time
+
+import pytest
+
+import grasp_gym.lab.speedrun as speedrun
+
+TASK = "franka_reach_snn"
+
+
+@pytest.fixture(scope="module")
+def runner_and_eval_env():
+    import grasp_gym.envs  # noqa: F401  (registers the tasks)
+    from grasp_gym.registry import task_registry
+
+    env_cfg, train_cfg = task_registry.get_cfgs(TASK)
+    env_cfg.env.num_envs, env_cfg.env.episode_length_s = 4, 0.3
+    env = task_registry.make_env(TASK, env_cfg, "cpu")
+    runner = task_registry.make_runner(env, train_cfg, None, "cpu")
+    return runner, task_registry.make_env(TASK, env_cfg, "cpu")
+
+
+@pytest.mark.parametrize("stop, iterations", [(True, 1), (False, 3)])
+def test_a_reached_last_threshold_stops_training_only_when_asked(runner_and_eval_env, monkeypatch, stop, iterations):
+    runner, eval_env = runner_and_eval_env
+    monkeypatch.setattr(speedrun, "THRESHOLDS", (0.0,))  # every evaluation reaches it
+    clock = speedrun.Clock(time.perf_counter(), "cpu")
+    run = speedrun.train_with_evaluations(
+        runner, eval_env, clock, "reach_rate", 1, 1e9, 3, 4, 0, 0.0, stop_at_last_threshold=stop
+    )
+    assert run["iterations"] == iterations and len(run["points"]) == iterations
+    assert run["time_to"]["0"]["env_steps"] == 4 * runner.cfg["num_steps_per_env"]  # the first point reached it
