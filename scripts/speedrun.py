@@ -1,7 +1,7 @@
 """Seconds to a grasping policy: train one task alone, evaluate it every few seconds of training on 1000 fixed
 deterministic episodes (untimed), and report the time to 50 / 90 / 95 % success.
 
-    python scripts/speedrun.py --task=franka_grasp_snn --seed 1 [--max_train_s 120] [--chunk 5] [--out DIR]
+    python scripts/speedrun.py --task=franka_grasp_snn --seed 1 [--max_train_s 120] [--chunk 5] [--keep_training]
     python scripts/speedrun.py --summarize RESULT.json [...]      # the Markdown table of several runs
 
 Writes <date>_<card>_<task>_seed<seed>.json under $GRASP_GYM_LOG_DIR/speedrun/ (or --out; an existing one is replaced
