@@ -22,7 +22,12 @@ import os  # noqa: E402
 import sys  # noqa: E402
 
 SPEEDRUN_FLAGS = [
-    {"name": "--max_train_s", "type": float, "default": 120.0, "help": "stop after this much training (s)"},
+    {
+        "name": "--max_train_s",
+        "type": float,
+        "default": 120.0,
+        "help": "stop after this much training (s): the last chunk is cut to end within an iteration of it",
+    },
     {"name": "--chunk", "type": int, "default": 5, "help": "training iterations between evaluations"},
     {"name": "--eval_episodes", "type": int, "default": 1000, "help": "episodes of every evaluation"},
     {"name": "--eval_seed", "type": int, "default": 12345, "help": "seed of the fixed evaluation episodes"},

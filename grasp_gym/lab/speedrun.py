@@ -4,6 +4,7 @@ in seconds of training and from process start, with the start-up broken down."""
 
 from __future__ import annotations
 
+import math
 import time
 
 import torch
@@ -67,6 +68,15 @@ def first_reaching(points: list, metric: str, threshold: float) -> dict | None:
     return next((p for p in points if p[metric] >= threshold), None)
 
 
+def next_chunk(chunk: int, iterations_left: int, seconds_left: float, s_per_iteration: float | None) -> int:
+    """Iterations of the next chunk: `chunk`, cut to the iterations left and to those that reach the seconds left
+    at the last chunk's rate, so a run ends less than an iteration past max_train_s instead of up to a chunk."""
+    n = min(chunk, iterations_left)
+    if s_per_iteration:
+        n = min(n, max(1, math.ceil(seconds_left / s_per_iteration)))
+    return n
+
+
 def train_with_evaluations(
     runner,
     eval_env,
@@ -85,14 +95,15 @@ def train_with_evaluations(
     and the time to each threshold, in seconds of training and from process start (startup_s + training: the
     evaluations are not counted)."""
     steps_per_iteration = runner.env.num_envs * runner.cfg["num_steps_per_env"]
-    points, train_s, done_iterations = [], 0.0, 0
+    points, train_s, done_iterations, rate = [], 0.0, 0, None
     while done_iterations < max_iterations and train_s < max_train_s:
-        chunk = min(iterations_per_chunk, max_iterations - done_iterations)
+        chunk = next_chunk(iterations_per_chunk, max_iterations - done_iterations, max_train_s - train_s, rate)
         clock.sync()
         start = time.perf_counter()
         runner.learn(num_learning_iterations=chunk, init_at_random_ep_len=done_iterations == 0)
         clock.sync()
-        train_s += time.perf_counter() - start
+        rate = (time.perf_counter() - start) / chunk
+        train_s += rate * chunk
         done_iterations += chunk
         result = evaluate_fixed(eval_env, runner, episodes, eval_seed)
         point = {

@@ -31,3 +31,17 @@ def test_a_reached_last_threshold_stops_training_only_when_asked(runner_and_eval
     )
     assert run["iterations"] == iterations and len(run["points"]) == iterations
     assert run["time_to"]["0"]["env_steps"] == 4 * runner.cfg["num_steps_per_env"]  # the first point reached it
+
+
+@pytest.mark.parametrize(
+    "chunk, iterations_left, seconds_left, s_per_iteration, expected",
+    [
+        (20, 100, 50.0, None, 20),  # no rate measured yet: a whole chunk
+        (20, 7, 50.0, None, 7),  # the iterations left
+        (20, 100, 50.0, 0.5, 20),  # 100 iterations would fit: a whole chunk
+        (20, 100, 3.2, 0.5, 7),  # 6.4 iterations of time left: 7 reach it
+        (20, 100, 0.1, 0.5, 1),  # never zero
+    ],
+)
+def test_the_last_chunk_is_cut_to_the_time_left(chunk, iterations_left, seconds_left, s_per_iteration, expected):
+    assert speedrun.next_chunk(chunk, iterations_left, seconds_left, s_per_iteration) == expected
