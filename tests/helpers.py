@@ -53,7 +53,7 @@ def closing_axis_yaw(env) -> float:
     """Yaw (rad) of world 0's finger closing axis (the grip site's y axis): a cube at this yaw is square to the pads."""
     import torch
 
-    y_axis = env.sim.site_xmat[0, env.site_ids["grip_site"]].reshape(3, 3)[:, 1]
+    y_axis = env.sim.site_rotation(env.site_ids["grip_site"])[0, :, 1]
     return float(torch.atan2(y_axis[1], y_axis[0]))
 
 

@@ -55,6 +55,17 @@ _CAPACITY_BITS = (
 )
 
 
+def quat_to_matrix(q: torch.Tensor) -> torch.Tensor:
+    """Rotation matrices (..., 3, 3) of unit quaternions (..., 4) in MuJoCo's (w, x, y, z) order."""
+    w, x, y, z = q.unbind(-1)
+    rows = (
+        (w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)),
+        (2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)),
+        (2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z),
+    )
+    return torch.stack([torch.stack(row, dim=-1) for row in rows], dim=-2)
+
+
 def load_mj_model(xml_path: str, sim_cfg) -> mujoco.MjModel:
     """Load an MJCF and apply the solver settings of a config's sim section (dt in s)."""
     mjm = mujoco.MjModel.from_xml_path(xml_path)
@@ -109,8 +120,11 @@ class WarpSim:
         t = wp.to_torch
         self.qpos, self.qvel, self.ctrl = t(d.qpos), t(d.qvel), t(d.ctrl)
         self.qacc_warmstart = t(d.qacc_warmstart)
-        self.xpos, self.xquat, self.xmat = t(d.xpos), t(d.xquat), t(d.xmat)
-        self.site_xpos, self.site_xmat = t(d.site_xpos), t(d.site_xmat)
+        self.xpos, self.xquat = t(d.xpos), t(d.xquat)
+        self.site_xpos = t(d.site_xpos)
+        # mujoco_warp 4.0 stores site orientations as matrices only, 4.1 as quaternions only
+        self._site_xmat = t(d.site_xmat) if hasattr(d, "site_xmat") else None
+        self._site_xquat = t(d.site_xquat) if self._site_xmat is None else None
         self.xanchor, self.xaxis = t(d.xanchor), t(d.xaxis)
         self.overflow = t(d.overflow)
         self.nacon = t(d.nacon)
@@ -118,6 +132,12 @@ class WarpSim:
         self.contact_dist = t(d.contact.dist)
         self.contact_worldid = t(d.contact.worldid)
         self.naconmax = self.contact_dist.shape[0]
+
+    def site_rotation(self, site: int) -> torch.Tensor:
+        """Rotation matrix of one site in every world (num_worlds, 3, 3), columns the site's axes in the world."""
+        if self._site_xmat is not None:
+            return self._site_xmat[:, site].reshape(-1, 3, 3)
+        return quat_to_matrix(self._site_xquat[:, site])
 
     def model_field(self, name: str) -> torch.Tensor:
         """Zero-copy torch view of a Model field: (num_worlds, ...) if made per world, else (1, ...). Writes

@@ -47,7 +47,7 @@ def compute_geometry(sim, site_ids, finger_qadr, finger_act, cube_qadr, contacts
     lf, rf = sx[:, site_ids["left_finger_site"]], sx[:, site_ids["right_finger_site"]]
     cube = sim.qpos[:, cube_qadr : cube_qadr + 3]
     cube_quat = sim.qpos[:, cube_qadr + 3 : cube_qadr + 7]
-    rot = sim.site_xmat[:, site_ids["grip_site"]].reshape(-1, 3, 3)
+    rot = sim.site_rotation(site_ids["grip_site"])
     z_axis, y_axis = rot[:, :, 2], rot[:, :, 1]
     mid = 0.5 * (lf + rf)
     rel = cube - grip

@@ -2,9 +2,13 @@
 
 import dataclasses
 
+import mujoco
+import numpy as np
 import pytest
 import torch
 from helpers import closing_axis_yaw, ee_action_towards, grasp_script, knock_cube_off, place_cube
+
+from grasp_gym.sim.warp_sim import quat_to_matrix
 
 
 def _geometry_with(env, **fields):
@@ -245,3 +249,25 @@ def test_the_step_keeps_carried_state_in_place(grasp_env):
         env.max_episode_length = saved
         env.prev_grip_pos = grip_before
     env.reset()
+
+
+def test_the_grip_sites_rotation_is_mujocos(grasp_env):
+    """WarpSim.site_rotation (a view of site_xmat on mujoco_warp 4.0, from site_xquat on 4.1) against MuJoCo's
+    own forward kinematics of world 0's pose."""
+    grasp_env.step(torch.full((grasp_env.num_envs, grasp_env.num_actions), 0.3))
+    site = grasp_env.site_ids["grip_site"]
+    data = mujoco.MjData(grasp_env.mj_model)
+    data.qpos[:] = grasp_env.sim.qpos[0].cpu().numpy()
+    mujoco.mj_kinematics(grasp_env.mj_model, data)
+    ours = grasp_env.sim.site_rotation(site)[0].cpu().numpy()
+    assert np.abs(ours - data.site_xmat[site].reshape(3, 3)).max() < 1e-5
+
+
+def test_quaternions_become_mujocos_rotation_matrices():
+    quats = np.random.default_rng(0).normal(size=(16, 4))
+    quats /= np.linalg.norm(quats, axis=1, keepdims=True)
+    ours = quat_to_matrix(torch.tensor(quats)).numpy()
+    for q, mat in zip(quats, ours):
+        expected = np.zeros(9)
+        mujoco.mju_quat2Mat(expected, q)
+        assert np.abs(mat - expected.reshape(3, 3)).max() < 1e-12
