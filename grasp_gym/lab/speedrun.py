@@ -102,8 +102,9 @@ def train_with_evaluations(
         start = time.perf_counter()
         runner.learn(num_learning_iterations=chunk, init_at_random_ep_len=done_iterations == 0)
         clock.sync()
-        rate = (time.perf_counter() - start) / chunk
-        train_s += rate * chunk
+        elapsed = time.perf_counter() - start
+        train_s += elapsed
+        rate = elapsed / chunk
         done_iterations += chunk
         result = evaluate_fixed(eval_env, runner, episodes, eval_seed)
         point = {
