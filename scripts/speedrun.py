@@ -7,7 +7,8 @@ deterministic episodes (untimed), and report the time to 50 / 90 / 95 % success.
 Writes <date>_<card>_<task>_seed<seed>.json under $GRASP_GYM_LOG_DIR/speedrun/ (or --out; an existing one is replaced
 only with --force): the start-up phases (imports of torch, then of warp / mujoco_warp / rsl-rl and the tasks, CUDA
 context, configs, env build = warp compile or cache load and physics graph capture, runner build = models, env warm-up
-= the step's torch.compile and CUDA-graph recording, policy warm-up = the actor's compile), every evaluation point,
+= the step's torch.compile and CUDA-graph recording, policy warm-up = the actor's compile, update warm-up = the
+update's compile and CUDA-graph recording, which the first training iteration paid before), every evaluation point,
 the time to each threshold in seconds of training and from process start (start-up + training, evaluations excluded),
 and the final policy's success.
 """
@@ -88,6 +89,9 @@ def speedrun(args) -> dict:
     with torch.inference_mode():
         runner.alg.act(env.get_observations().to(args.rl_device))
     clock.lap("policy_warm_up")
+    if hasattr(runner.alg, "prepare_update"):  # GraphedPPO: the update's compile and graph recording
+        runner.alg.prepare_update()
+    clock.lap("update_warm_up")
     startup = sum(clock.phases.values())  # the phases so far, from the script's first line
     with torch.random.fork_rng(devices=[env.device] if env.device.type == "cuda" else []):
         eval_env = task_registry.make_env(args.task, eval_cfg, args.sim_device)  # its resets leave training's draws

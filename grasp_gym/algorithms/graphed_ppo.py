@@ -79,10 +79,7 @@ class GraphedPPO(PPO):
         indices = torch.randperm(self.num_mini_batches * mini_batch, requires_grad=False, device=self.device)
         sources = self._flat_sources()
         if self._static is None:
-            self._static = {
-                key: torch.empty((mini_batch, *src.shape[1:]), dtype=src.dtype, device=self.device)
-                for key, src in sources.items()
-            }
+            self._static = self._buffers(sources, mini_batch)
         self.loss_sums.zero_()
         for _ in range(self.num_learning_epochs):
             for i in range(self.num_mini_batches):
@@ -100,7 +97,34 @@ class GraphedPPO(PPO):
         st.clear()
         return {"value": value, "surrogate": surrogate, "entropy": entropy}
 
-    def _flat_sources(self) -> dict[str, torch.Tensor]:
+    def prepare_update(self) -> None:
+        """Do the first update's one-off work now, before any timed iteration (call it before the first rollout):
+        allocate the mini-batch buffers, run the step three times from them and undo every effect (a torch.compile'd
+        model, the SNN on CUDA, builds its training graph here), and on CUDA record the graph. Training afterwards
+        computes exactly what it would have computed without this call."""
+        if self._falls_back() or self._graph is not None:
+            return
+        if self._static is None:
+            st = self.storage
+            sources = self._flat_sources(with_old_dist=False)
+            with torch.inference_mode():  # the storage makes the distribution's buffers on the first rollout step
+                self.actor.distribution.update(self.actor.mlp(self.actor.get_latent(st.observations[0])))
+            for k, p in enumerate(self.actor.output_distribution_params):
+                sources[f"old_dist/{k}"] = p
+            self._static = self._buffers(sources, st.num_envs * st.num_transitions_per_env // self.num_mini_batches)
+        if self.cuda_graph:
+            self._record_graph()
+        else:
+            self._warm_up_restoring_state()
+
+    def _buffers(self, sources: dict, mini_batch: int) -> dict[str, torch.Tensor]:
+        """One zeroed [mini_batch, ...] buffer per source, which the graphed step reads."""
+        return {
+            key: torch.zeros((mini_batch, *src.shape[1:]), dtype=src.dtype, device=self.device)
+            for key, src in sources.items()
+        }
+
+    def _flat_sources(self, with_old_dist: bool = True) -> dict[str, torch.Tensor]:
         """The stored rollout flattened to [num_envs * steps, ...], one entry per tensor the step reads."""
         st = self.storage
         obs = st.observations.flatten(0, 1)
@@ -112,7 +136,7 @@ class GraphedPPO(PPO):
             old_log_prob=st.actions_log_prob.flatten(0, 1),
             advantages=st.advantages.flatten(0, 1),
         )
-        for k, p in enumerate(st.distribution_params):  # type: ignore
+        for k, p in enumerate(st.distribution_params if with_old_dist else ()):  # type: ignore
             sources[f"old_dist/{k}"] = p.flatten(0, 1)
         return sources
 
@@ -167,20 +191,32 @@ class GraphedPPO(PPO):
 
     # ------------------------------------------------------------------ CUDA graph
     def _record_graph(self) -> None:
-        """Warm up on a side stream (compiles, allocates Adam state), undo its effect, record one step."""
+        """Warm up on a side stream, then record one step."""
+        side = torch.cuda.Stream()
+        side.wait_stream(torch.cuda.current_stream())
+        with torch.cuda.stream(side):
+            self._warm_up_restoring_state()
+        torch.cuda.current_stream().wait_stream(side)
+        self._graph = torch.cuda.CUDAGraph()
+        with torch.cuda.graph(self._graph):
+            self._mini_batch_step()
+        self._normalizer_std = [
+            (m, m._std)
+            for m in chain(self.actor.modules(), self.critic.modules())
+            if isinstance(m, EmpiricalNormalization)
+        ]
+
+    def _warm_up_restoring_state(self) -> None:
+        """Three steps from the static buffers (compiles, allocates Adam state), then every effect undone in place."""
         params = [p for g in self.optimizer.param_groups for p in g["params"]]
         saved_params = [p.detach().clone() for p in params]
         saved_state = {
             p: {k: v.clone() for k, v in self.optimizer.state[p].items()} for p in params if p in self.optimizer.state
         }
         saved_lr, saved_sums = self.lr_tensor.clone(), self.loss_sums.clone()
-        side = torch.cuda.Stream()
-        side.wait_stream(torch.cuda.current_stream())
-        with torch.cuda.stream(side):
-            for _ in range(3):
-                self.optimizer.zero_grad(set_to_none=True)
-                self._mini_batch_step()
-        torch.cuda.current_stream().wait_stream(side)
+        for _ in range(3):
+            self.optimizer.zero_grad(set_to_none=True)
+            self._mini_batch_step()
         with torch.no_grad():  # back to the state before the warm-up, in place (the graph keeps these addresses)
             for p, saved in zip(params, saved_params):
                 p.copy_(saved)
@@ -190,14 +226,6 @@ class GraphedPPO(PPO):
             self.lr_tensor.copy_(saved_lr)
             self.loss_sums.copy_(saved_sums)
         self.optimizer.zero_grad(set_to_none=True)
-        self._graph = torch.cuda.CUDAGraph()
-        with torch.cuda.graph(self._graph):
-            self._mini_batch_step()
-        self._normalizer_std = [
-            (m, m._std)
-            for m in chain(self.actor.modules(), self.critic.modules())
-            if isinstance(m, EmpiricalNormalization)
-        ]
 
     def _keep_normalizer_buffers(self) -> None:
         """EmpiricalNormalization.update rebinds `_std` to a new tensor; copy it back into the one the graph reads."""

@@ -42,6 +42,7 @@ def test_speedrun_writes_phases_points_and_time_to_thresholds(tmp_path):
         "runner_build",
         "env_warm_up",
         "policy_warm_up",
+        "update_warm_up",
         "eval_env_build",
     ]
     assert result["startup_s"] == pytest.approx(sum(v for k, v in result["phases_s"].items() if k != "eval_env_build"))

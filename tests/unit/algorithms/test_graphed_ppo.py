@@ -27,8 +27,9 @@ def _obs(gen: torch.Generator) -> TensorDict:
     )
 
 
-def _pair(model: str = "snn", **alg_cfg):
-    """(rsl-rl PPO, GraphedPPO) with identical models (spiking or rsl-rl's MLP) and identical stored rollouts."""
+def _pair(model: str = "snn", prepare: bool = False, **alg_cfg):
+    """(rsl-rl PPO, GraphedPPO) with identical models (spiking or rsl-rl's MLP) and identical stored rollouts;
+    prepare=True calls GraphedPPO.prepare_update before the rollout, as speedrun.py does."""
     torch.manual_seed(0)
     gen = torch.Generator().manual_seed(1)
     obs = _obs(gen)
@@ -49,6 +50,8 @@ def _pair(model: str = "snn", **alg_cfg):
         storage = RolloutStorage("rl", NUM_ENVS, STEPS, obs, [NUM_ACTIONS], "cpu")
         algs.append(cls(copy.deepcopy(actor), copy.deepcopy(critic), storage, device="cpu", **alg_cfg))
     reference, graphed = algs
+    if prepare:
+        graphed.prepare_update()
     for _ in range(STEPS):  # the rollout: the reference acts, both store the same transition
         step_obs = _obs(gen)
         reference.act(step_obs)
@@ -93,6 +96,28 @@ def test_update_matches_rsl_rl(model, desired_kl):
     )
     assert changed  # the update moved the parameters (the comparison above is not between untouched copies)
     assert graphed.storage.step == 0  # storage cleared, as rsl-rl does
+
+
+def test_prepare_update_runs_the_step_ahead_and_changes_nothing_training_computes():
+    _, plain = _pair(num_learning_epochs=2, num_mini_batches=2)
+    _, prepared = _pair(prepare=True, num_learning_epochs=2, num_mini_batches=2)
+    # the warm-up ran before the rollout: the buffers hold a mini-batch (32 envs x 6 steps / 2) and Adam has its
+    # (zeroed) state, which only a step creates
+    assert prepared._static["actions"].shape == (96, NUM_ACTIONS)
+    assert len(prepared.optimizer.state) == len(list(prepared.optimizer.param_groups[0]["params"]))
+    assert all(float(state["step"]) == 0 for state in prepared.optimizer.state.values())
+    plain_losses, prepared_losses = _update_both(plain, prepared)
+    assert prepared_losses == plain_losses
+    assert float(prepared.lr_tensor) == float(plain.lr_tensor)
+    ours, theirs = prepared.save(), plain.save()
+    for name in ("actor_state_dict", "critic_state_dict"):
+        for key, value in theirs[name].items():
+            assert torch.equal(ours[name][key], value), key
+    for ours_state, their_state in zip(
+        ours["optimizer_state_dict"]["state"].values(), theirs["optimizer_state_dict"]["state"].values()
+    ):
+        for key in their_state:
+            assert torch.equal(ours_state[key], their_state[key]), key
 
 
 def test_value_clip_flag_matches_rsl_rl_both_ways():
