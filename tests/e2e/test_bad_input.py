@@ -2,7 +2,6 @@
 
 import os
 import re
-from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 import torch
@@ -10,6 +9,7 @@ from helpers import (
     SHORT,
     TASK,
     run_script,
+    run_scripts,
     snapshot,
 )
 
@@ -57,19 +57,18 @@ BAD_IDS = [f"{s}:{' '.join(a)}" for s, a, _ in BAD_INPUT]
 
 @pytest.fixture(scope="module")
 def bad_runs(log_dir, resumed, tmp_path_factory):
-    """Run every BAD_INPUT case (4 at a time: they are mostly imports) against the log folder of the runs above;
-    returns (id -> CompletedProcess, whether the log folder stayed the same)."""
+    """Run every BAD_INPUT case (forked from one interpreter: they are mostly imports) against the log folder of the
+    runs above; returns (id -> CompletedProcess, whether the log folder stayed the same)."""
     bad = tmp_path_factory.mktemp("bad_checkpoints")
     (bad / "corrupt.pt").write_bytes(b"not a checkpoint" * 64)
     torch.save({"weight": torch.zeros(3)}, bad / "weights.pt")  # a torch file, but no policy
     before = snapshot(log_dir)
 
-    def run(case):
-        args = [a.replace("{bad}", str(bad)) for a in case[1]]
-        return run_script(case[0], "--task", TASK, "--num_envs", "2", "--set", SHORT, *args, log_dir=log_dir)
-
-    with ThreadPoolExecutor(max_workers=4) as pool:
-        results = dict(zip(BAD_IDS, pool.map(run, BAD_INPUT)))
+    cases = [
+        (script, ["--task", TASK, "--num_envs", "2", "--set", SHORT, *[a.replace("{bad}", str(bad)) for a in args]])
+        for script, args, _ in BAD_INPUT
+    ]
+    results = dict(zip(BAD_IDS, run_scripts(cases, log_dir)))
     return results, snapshot(log_dir) == before
 
 

@@ -6,8 +6,8 @@ It runs every section and writes a valid JSON + Markdown; no timing is asserted.
 import datetime
 import json
 import os
-import subprocess
-import sys
+
+from helpers import run_script, run_scripts
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
 
@@ -16,8 +16,6 @@ def test_cpu_benchmark_writes_json_and_markdown(tmp_path):
     earlier = tmp_path / f"{datetime.date.today().isoformat()}_cpu.json"  # a page of the same day
     earlier.write_text("{}")
     cmd = [
-        sys.executable,
-        os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "benchmark.py"),
         "--device",
         "cpu",
         "--num_envs",
@@ -33,13 +31,7 @@ def test_cpu_benchmark_writes_json_and_markdown(tmp_path):
         "--out",
         str(tmp_path),
     ]
-    run = lambda *extra: subprocess.run(
-        cmd + list(extra),
-        capture_output=True,
-        text=True,
-        timeout=600,  # noqa
-        env=dict(os.environ, GRASP_GYM_LOG_DIR=str(tmp_path / "logs")),
-    )
+    run = lambda *extra: run_script("benchmark.py", *cmd, *extra, log_dir=tmp_path / "logs", timeout=600)  # noqa
     p = run()
     assert p.returncode == 2 and f"{earlier} exists: pass --force to replace it" in p.stderr
     assert earlier.read_text() == "{}"  # refused before any measurement
@@ -73,17 +65,14 @@ def test_cpu_benchmark_writes_json_and_markdown(tmp_path):
 
 
 def test_bad_arguments_exit_with_a_message(tmp_path):
-    script = os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "benchmark.py")
-    for argv, message in (
+    cases = (
         (["--num_envs", "0"], "--num_envs must be positive"),
         (["--sections", "physics,warp"], "unknown --sections"),
-    ):
-        p = subprocess.run(
-            [sys.executable, script, "--device", "cpu", "--out", str(tmp_path), *argv],
-            capture_output=True,
-            text=True,
-            timeout=300,
-        )
+    )
+    runs = run_scripts(
+        [("benchmark.py", ["--device", "cpu", "--out", str(tmp_path), *argv]) for argv, _ in cases], log_dir=None
+    )
+    for p, (_, message) in zip(runs, cases):
         assert p.returncode == 2 and message in p.stderr
     assert os.listdir(tmp_path) == []
 
@@ -91,8 +80,6 @@ def test_bad_arguments_exit_with_a_message(tmp_path):
 def test_by_default_the_benchmark_writes_under_the_log_root(tmp_path):
     tracked = sorted(os.listdir(os.path.join(GRASP_GYM_ROOT_DIR, "benchmarks")))
     cmd = [
-        sys.executable,
-        os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "benchmark.py"),
         "--device",
         "cpu",
         "--num_envs",
@@ -104,9 +91,7 @@ def test_by_default_the_benchmark_writes_under_the_log_root(tmp_path):
         "--sections",
         "physics",
     ]
-    p = subprocess.run(
-        cmd, capture_output=True, text=True, timeout=300, env=dict(os.environ, GRASP_GYM_LOG_DIR=str(tmp_path))
-    )
+    p = run_script("benchmark.py", *cmd, log_dir=tmp_path)
     assert p.returncode == 0, p.stderr[-3000:]
     assert sorted(os.listdir(tmp_path / "benchmarks")) == [
         f"{datetime.date.today().isoformat()}_cpu.{ext}" for ext in ("json", "md")
@@ -117,8 +102,6 @@ def test_by_default_the_benchmark_writes_under_the_log_root(tmp_path):
 def test_profile_step_writes_its_summary(tmp_path):
     out = tmp_path / "profile.txt"
     cmd = [
-        sys.executable,
-        os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "profile_step.py"),
         "--device",
         "cpu",
         "--num_envs",
@@ -128,7 +111,7 @@ def test_profile_step_writes_its_summary(tmp_path):
         "--out",
         str(out),
     ]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    p = run_script("profile_step.py", *cmd, log_dir=None)
     assert p.returncode == 0, p.stderr[-3000:]
     first, second = out.read_text().splitlines()[:2]
     assert first.startswith("4 envs: wall ") and "0 kernels/step" in first  # the CPU launches no device kernels

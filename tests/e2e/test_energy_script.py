@@ -2,10 +2,9 @@
 
 import json
 import os
-import subprocess
-import sys
 
 import pytest
+from helpers import run_script
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
 
@@ -14,15 +13,7 @@ SHORT = "env.episode_length_s=0.2"
 
 
 def _run(script, *argv, log_dir):
-    env = dict(os.environ, GRASP_GYM_LOG_DIR=str(log_dir))
-    return subprocess.run(
-        [sys.executable, os.path.join(SCRIPTS, script), *argv],
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=600,
-        cwd=GRASP_GYM_ROOT_DIR,
-    )
+    return run_script(script, *argv, log_dir=log_dir, timeout=600)
 
 
 @pytest.fixture(scope="module")
@@ -102,9 +93,7 @@ def test_missing_checkpoint_says_where_it_looked(tmp_path):
 
 
 def _run_paper(*args):
-    return subprocess.run(
-        [sys.executable, os.path.join(SCRIPTS, "energy.py"), *args], capture_output=True, text=True, timeout=120
-    )
+    return run_script("energy.py", *args, log_dir=None, timeout=120)
 
 
 def test_script_paper(tmp_path):

@@ -3,8 +3,8 @@
 import csv
 import json
 import os
-import subprocess
-import sys
+
+from helpers import run_script
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
 
@@ -14,8 +14,6 @@ def test_failed_warm_up_stops_the_experiment_with_one_line(tmp_path):
     results = os.path.join(GRASP_GYM_ROOT_DIR, "results")
     before = sorted(os.listdir(results))
     cmd = [
-        sys.executable,
-        os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "experiment.py"),
         "run",
         "--tasks",
         "franka_grasp_snn",
@@ -24,9 +22,7 @@ def test_failed_warm_up_stops_the_experiment_with_one_line(tmp_path):
         "--set",
         "env.nope=1",
     ]
-    p = subprocess.run(
-        cmd, capture_output=True, text=True, timeout=300, env=dict(os.environ, GRASP_GYM_LOG_DIR=str(logs))
-    )
+    p = run_script("experiment.py", *cmd, log_dir=logs)
     assert p.returncode == 1
     (line,) = [x for x in p.stderr.splitlines() if x.startswith("error:")]
     assert "warm-up training of franka_grasp_snn exited 2" in line and "unknown config path 'env.nope'" in line
@@ -38,17 +34,13 @@ def test_failed_warm_up_stops_the_experiment_with_one_line(tmp_path):
 def test_runs_already_in_the_results_folder_are_not_replaced_without_force(tmp_path):
     (tmp_path / "runs" / "franka_grasp_snn_seed1").mkdir(parents=True)
     cmd = [
-        sys.executable,
-        os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "experiment.py"),
         "run",
         "--tasks",
         "franka_grasp_snn",
         "--out",
         str(tmp_path),
     ]
-    p = subprocess.run(
-        cmd, capture_output=True, text=True, timeout=300, env=dict(os.environ, GRASP_GYM_LOG_DIR=str(tmp_path / "logs"))
-    )
+    p = run_script("experiment.py", *cmd, log_dir=tmp_path / "logs")
     assert p.returncode == 2 and "franka_grasp_snn_seed1 exists: pass --force to replace it" in p.stderr
     assert os.listdir(tmp_path) == ["runs"]
 
@@ -57,8 +49,6 @@ def test_run_trains_evaluates_and_reports_two_configs(tmp_path):
     """The whole experiment on the CPU at toy size: warm-ups of both tasks, two runs at once, evaluation, energy."""
     results, logs = tmp_path / "results", tmp_path / "logs"
     cmd = [
-        sys.executable,
-        os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "experiment.py"),
         "run",
         "--tasks",
         "franka_grasp_snn",
@@ -76,9 +66,7 @@ def test_run_trains_evaluates_and_reports_two_configs(tmp_path):
         "--out",
         str(results),
     ]
-    p = subprocess.run(
-        cmd, capture_output=True, text=True, timeout=900, env=dict(os.environ, GRASP_GYM_LOG_DIR=str(logs))
-    )
+    p = run_script("experiment.py", *cmd, log_dir=logs, timeout=900)
     assert p.returncode == 0, p.stderr[-3000:]
     assert "warm-up (kernel compilation, 2 tasks)" in p.stdout
     for task in ("franka_grasp_snn", "franka_grasp_ann"):

@@ -4,8 +4,6 @@ path, never replaced without --force: the README's picture in docs/images/ stays
 
 import json
 import os
-import subprocess
-import sys
 
 import imageio.v2 as imageio
 from helpers import run_script
@@ -17,13 +15,7 @@ COMMITTED = os.path.join(GRASP_GYM_ROOT_DIR, "docs", "images", "grasp_scene.png"
 
 
 def _render(*argv, log_dir):
-    return subprocess.run(
-        [sys.executable, SCRIPT, "--width", "64", "--height", "48", *argv],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env=dict(os.environ, GRASP_GYM_LOG_DIR=str(log_dir)),
-    )
+    return run_script("render_frame.py", "--width", "64", "--height", "48", *argv, log_dir=log_dir)
 
 
 def test_default_output_is_under_the_log_root_and_is_not_replaced(tmp_path):

@@ -13,6 +13,7 @@ from helpers import (
     STEPS_PER_ITERATION,
     TASK,
     load_ckpt,
+    run_script,
 )
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
@@ -111,19 +112,7 @@ def test_ctrl_c_saves_a_checkpoint(tmp_path):
 
 def test_train_py_distributed_without_torchrun_exits_with_one_line(tmp_path):
     env = {k: v for k, v in os.environ.items() if k not in ("WORLD_SIZE", "RANK", "LOCAL_RANK")}
-    env["GRASP_GYM_LOG_DIR"] = str(tmp_path)
-    p = subprocess.run(
-        [
-            sys.executable,
-            os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "train.py"),
-            "--distributed",
-            "--task=franka_grasp_snn",
-        ],
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    p = run_script("train.py", "--distributed", "--task=franka_grasp_snn", log_dir=tmp_path, env=env)
     assert p.returncode == 2
     assert p.stderr.strip().splitlines()[-1].startswith("error: --distributed needs torchrun")
     assert os.listdir(tmp_path) == []  # nothing written
