@@ -6,9 +6,6 @@ import os
 import pytest
 from helpers import run_script
 
-from grasp_gym import GRASP_GYM_ROOT_DIR
-
-SCRIPTS = os.path.join(GRASP_GYM_ROOT_DIR, "scripts")
 SHORT = "env.episode_length_s=0.2"
 
 

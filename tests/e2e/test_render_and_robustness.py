@@ -10,7 +10,6 @@ from helpers import run_script
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
 
-SCRIPT = os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "render_frame.py")
 COMMITTED = os.path.join(GRASP_GYM_ROOT_DIR, "docs", "images", "grasp_scene.png")
 
 
