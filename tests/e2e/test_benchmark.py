@@ -99,21 +99,18 @@ def test_by_default_the_benchmark_writes_under_the_log_root(tmp_path):
     assert sorted(os.listdir(os.path.join(GRASP_GYM_ROOT_DIR, "benchmarks"))) == tracked
 
 
-def test_profile_step_writes_its_summary(tmp_path):
-    out = tmp_path / "profile.txt"
-    cmd = [
-        "--device",
-        "cpu",
-        "--num_envs",
-        "4",
-        "--steps",
-        "1",
-        "--out",
-        str(out),
+def test_profile_step_writes_its_summary_for_the_step_and_the_rollout_step(tmp_path):
+    outs = [tmp_path / "step.txt", tmp_path / "rollout.txt"]
+    cmd = ["--device", "cpu", "--num_envs", "4", "--steps", "1"]
+    # 20 + 50 + 1 rollout steps: the storage (24 steps a rollout) fills and starts over twice
+    cases = [
+        ("profile_step.py", [*cmd, "--out", outs[0]]),
+        ("profile_step.py", [*cmd, "--collection", "--out", outs[1]]),
     ]
-    p = run_script("profile_step.py", *cmd, log_dir=None)
-    assert p.returncode == 0, p.stderr[-3000:]
-    first, second = out.read_text().splitlines()[:2]
-    assert first.startswith("4 envs: wall ") and "0 kernels/step" in first  # the CPU launches no device kernels
-    assert second.endswith("step compiled: False")  # "auto" leaves the CPU step eager
-    assert "aten::" in out.read_text()  # the profiler's table of CPU ops
+    for p, out, what in zip(run_scripts(cases, log_dir=None), outs, ["env.step", "rollout step (act + env.step"]):
+        assert p.returncode == 0, p.stderr[-3000:]
+        first, second, third = out.read_text().splitlines()[:3]
+        assert first.startswith("4 envs: wall ") and "0 kernels/step" in first  # the CPU launches no device kernels
+        assert second.endswith("step compiled: False")  # "auto" leaves the CPU step eager
+        assert third.startswith(f"host launches per {what}") and third.endswith(": 0 = 0 kernel, 0 graph, 0 copy/fill")
+        assert "aten::" in out.read_text()  # the profiler's table of CPU ops
