@@ -2,6 +2,7 @@
 deterministic episodes (untimed), and report the time to 50 / 90 / 95 % success.
 
     python scripts/speedrun.py --task=franka_grasp_snn --seed 1 [--max_train_s 120] [--chunk 5] [--keep_training]
+                               [--save_best]   # also keep the best evaluated policy, not only the final one
     python scripts/speedrun.py --summarize RESULT.json [...]      # the Markdown table of several runs
 
 Writes <date>_<card>_<task>_seed<seed>.json under $GRASP_GYM_LOG_DIR/speedrun/ (or --out; an existing one is replaced
@@ -38,6 +39,11 @@ SPEEDRUN_FLAGS = [
         "action": "store_true",
         "help": "train on after 95 %% up to --max_train_s / max_iterations (a policy for robustness, not a time)",
     },
+    {
+        "name": "--save_best",
+        "action": "store_true",
+        "help": "also keep the policy of the best evaluation (<result name>_best.pt beside the final one)",
+    },
     {"name": "--out", "default": None, "help": "folder of the result JSON (default <log root>/speedrun)"},
     {"name": "--force", "action": "store_true", "help": "replace a result of the same day, card, task and seed"},
     {"name": "--summarize", "nargs": "+", "default": None, "metavar": "JSON", "help": "print the table of results"},
@@ -72,6 +78,8 @@ def speedrun(args) -> dict:
     slug = "-".join(card.lower().replace("nvidia", " ").split())
     out_dir = args.out or os.path.join(log_root(), "speedrun")
     path = os.path.join(out_dir, f"{datetime.date.today().isoformat()}_{slug}_{args.task}_seed{train_cfg.seed}.json")
+    # the policy stays under the log root even when --out is a tracked folder (benchmarks/): no .pt is published
+    checkpoint = os.path.join(log_root(), "speedrun", os.path.basename(path)[: -len(".json")] + ".pt")
     refuse_existing([path], args.force)
     metric = f"{args.metric}_rate"
     eval_cfg = task_registry.get_cfgs(args.task)[0]
@@ -108,6 +116,7 @@ def speedrun(args) -> dict:
         args.eval_seed,
         startup,
         stop_at_last_threshold=not args.keep_training,
+        best_path=checkpoint[: -len(".pt")] + "_best.pt" if args.save_best else None,
     )
     final = evaluate_fixed(eval_env, runner, args.eval_episodes, args.eval_seed)
     steps = run["iterations"] * env.num_envs * train_cfg.runner.num_steps_per_env
@@ -126,8 +135,6 @@ def speedrun(args) -> dict:
         "final": final,
         "torch": torch.__version__,
     }
-    # the policy stays under the log root even when --out is a tracked folder (benchmarks/): no .pt is published
-    checkpoint = os.path.join(log_root(), "speedrun", os.path.basename(path)[: -len(".json")] + ".pt")
     os.makedirs(os.path.dirname(checkpoint), exist_ok=True)
     os.makedirs(out_dir, exist_ok=True)
     runner.save(checkpoint)

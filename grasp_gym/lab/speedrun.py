@@ -5,6 +5,7 @@ in seconds of training and from process start, with the start-up broken down."""
 from __future__ import annotations
 
 import math
+import os
 import time
 
 import torch
@@ -89,13 +90,15 @@ def train_with_evaluations(
     eval_seed: int,
     startup_s: float,
     stop_at_last_threshold: bool = True,
+    best_path: str | None = None,
 ) -> dict:
     """Learn in chunks of iterations; after each, evaluate (untimed). Stops once the last threshold is reached
     (unless stop_at_last_threshold is False), or at max_train_s of training, or max_iterations. Returns the points
     and the time to each threshold, in seconds of training and from process start (startup_s + training: the
-    evaluations are not counted)."""
+    evaluations are not counted). With best_path, the policy of the best evaluation so far (the first of equals) is
+    saved there after that evaluation, untimed, and "best" names its iteration and success."""
     steps_per_iteration = runner.env.num_envs * runner.cfg["num_steps_per_env"]
-    points, train_s, done_iterations, rate = [], 0.0, 0, None
+    points, train_s, done_iterations, rate, best = [], 0.0, 0, None, None
     while done_iterations < max_iterations and train_s < max_train_s:
         chunk = next_chunk(iterations_per_chunk, max_iterations - done_iterations, max_train_s - train_s, rate)
         clock.sync()
@@ -116,6 +119,10 @@ def train_with_evaluations(
             **{k: v for k, v in result.items() if k.endswith("_rate")},
         }
         points.append(point)
+        if best_path is not None and (best is None or point[metric] > best[metric]):
+            os.makedirs(os.path.dirname(best_path) or ".", exist_ok=True)
+            runner.save(best_path)
+            best = {"iteration": point["iteration"], metric: point[metric], "checkpoint": best_path}
         others = ", ".join(f"{k} {100 * v:.1f} %" for k, v in point.items() if k.endswith("_rate") and k != metric)
         print(
             f"[speedrun] it {point['iteration']}: {metric} {100 * point[metric]:.1f} % after {train_s:.1f} s of "
@@ -130,7 +137,7 @@ def train_with_evaluations(
         reached[f"{int(round(100 * threshold))}"] = (
             None if hit is None else {k: hit[k] for k in ("iteration", "env_steps", "train_s", "process_s")}
         )
-    return {"points": points, "time_to": reached, "train_s": train_s, "iterations": done_iterations}
+    return {"points": points, "time_to": reached, "train_s": train_s, "iterations": done_iterations, "best": best}
 
 
 def markdown_table(results: list) -> str:

@@ -26,6 +26,7 @@ def test_speedrun_writes_phases_points_and_time_to_thresholds(tmp_path):
         "env.episode_length_s=0.3",
         "--sim_device",
         "cpu",
+        "--save_best",
     ]
     p = run_script("speedrun.py", *args, log_dir=tmp_path)
     assert p.returncode == 0, p.stderr[-3000:]
@@ -54,5 +55,8 @@ def test_speedrun_writes_phases_points_and_time_to_thresholds(tmp_path):
         assert {k for k in pt if k.endswith("_rate")} == {k for k in result["final"] if k.endswith("_rate")}
     assert set(result["time_to"]) == {"50", "90", "95"} and result["final"]["episodes"] == 4
     assert os.path.isfile(result["checkpoint"]) and "| franka_reach_snn | 1 | cpu |" in p.stdout
+    assert result["best"]["checkpoint"] == result["checkpoint"][: -len(".pt")] + "_best.pt"
+    assert os.path.isfile(result["best"]["checkpoint"])
+    assert result["best"]["reach_rate"] == max(pt["reach_rate"] for pt in result["points"])
     again = run_script("speedrun.py", *args, log_dir=tmp_path)
     assert again.returncode == 2 and "exists: pass --force to replace it" in again.stderr

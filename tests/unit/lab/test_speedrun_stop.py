@@ -45,3 +45,28 @@ def test_a_reached_last_threshold_stops_training_only_when_asked(runner_and_eval
 )
 def test_the_last_chunk_is_cut_to_the_time_left(chunk, iterations_left, seconds_left, s_per_iteration, expected):
     assert speedrun.next_chunk(chunk, iterations_left, seconds_left, s_per_iteration) == expected
+
+
+def test_save_best_keeps_the_policy_of_the_first_best_evaluation(runner_and_eval_env, monkeypatch, tmp_path):
+    import torch
+
+    runner, eval_env = runner_and_eval_env
+    rates, snapshots = iter([0.25, 0.75, 0.5, 0.75]), []
+
+    def scripted_evaluation(env, runner, episodes, seed):  # success rates chosen so that the best is not the last
+        snapshots.append({k: v.clone() for k, v in runner.alg.actor.state_dict().items()})
+        return {"reach_rate": next(rates)}
+
+    monkeypatch.setattr(speedrun, "evaluate_fixed", scripted_evaluation)
+    best_path = str(tmp_path / "sub" / "run_best.pt")  # its folder does not exist yet
+    clock = speedrun.Clock(time.perf_counter(), "cpu")
+    run = speedrun.train_with_evaluations(
+        runner, eval_env, clock, "reach_rate", 1, 1e9, 4, 4, 0, 0.0, stop_at_last_threshold=False, best_path=best_path
+    )
+    second = run["points"][1]["iteration"]  # 0.75 first, before the later 0.75
+    assert run["best"] == {"iteration": second, "reach_rate": 0.75, "checkpoint": best_path}
+    saved = torch.load(best_path, weights_only=True)
+    assert saved["iter"] == second
+    for key, value in snapshots[1].items():
+        assert torch.equal(saved["actor_state_dict"][key], value)
+    assert any(not torch.equal(snapshots[1][k], snapshots[3][k]) for k in snapshots[1])  # training moved on since
