@@ -4,7 +4,7 @@ import os
 
 import pytest
 import torch
-from fakes import ChildCfg, SmallPPO
+from small_configs import ChildCfg, SmallPPO
 
 from grasp_gym.cli import apply_args, checkpoint_to_load, parse_args, parse_device
 

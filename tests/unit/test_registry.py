@@ -5,9 +5,11 @@ import os
 
 import pytest
 import yaml
-from fakes import ChildCfg, FakeEnv, SmallPPO, small_env
+from small_configs import ChildCfg, SmallPPO, small_env
 
 from grasp_gym.envs.base.base_task_config import BaseTaskCfg
+from grasp_gym.envs.franka.franka_reach import FrankaReach
+from grasp_gym.envs.franka.franka_reach_config import FrankaReachCfg
 from grasp_gym.registry import TaskRegistry
 from grasp_gym.rl.checkpoints import CheckpointError
 from grasp_gym.rl.run_folder import new_run_dir
@@ -16,9 +18,9 @@ from grasp_gym.rl.runner import GraspGymRunner
 
 def test_register_and_fresh_cfgs():
     reg = TaskRegistry()
-    reg.register("child", FakeEnv, ChildCfg, SmallPPO)
-    reg.register("inst", FakeEnv, ChildCfg(), SmallPPO())
-    assert reg.task_names == ["child", "inst"] and reg.get_task_class("child") is FakeEnv
+    reg.register("child", FrankaReach, ChildCfg, SmallPPO)
+    reg.register("inst", FrankaReach, ChildCfg(), SmallPPO())
+    assert reg.task_names == ["child", "inst"] and reg.get_task_class("child") is FrankaReach
     for name in reg.task_names:
         env_cfg, train_cfg = reg.get_cfgs(name)
         env_cfg.rewards.scales.task = 99.0
@@ -33,23 +35,23 @@ def test_register_and_fresh_cfgs():
 
 def test_unknown_task_lists_names():
     reg = TaskRegistry()
-    reg.register("b_task", FakeEnv, ChildCfg, SmallPPO)
-    reg.register("a_task", FakeEnv, ChildCfg, SmallPPO)
+    reg.register("b_task", FrankaReach, ChildCfg, SmallPPO)
+    reg.register("a_task", FrankaReach, ChildCfg, SmallPPO)
     with pytest.raises(ValueError, match="unknown task 'nope'; registered tasks: a_task, b_task"):
         reg.get_cfgs("nope")
     with pytest.raises(ValueError, match="registered tasks: a_task, b_task"):
         reg.make_env("nope", ChildCfg())
     with pytest.raises(ValueError, match="already registered"):
-        reg.register("a_task", FakeEnv, BaseTaskCfg, SmallPPO)
+        reg.register("a_task", FrankaReach, BaseTaskCfg, SmallPPO)
 
 
 def test_make_env_and_runner_write_the_run_folder(tmp_path, capsys):
     reg = TaskRegistry()
-    reg.register("fake", FakeEnv, ChildCfg, SmallPPO)
-    env_cfg, train_cfg = reg.get_cfgs("fake")
+    reg.register("reach", FrankaReach, FrankaReachCfg, SmallPPO)
+    env_cfg, train_cfg = reg.get_cfgs("reach")
     env_cfg.env.num_envs, env_cfg.sim.dt, train_cfg.runner.run_name = 4, 0.002, "try"
-    env = reg.make_env("fake", env_cfg, "cpu")
-    assert env.num_envs == 4 and env.cfg is env_cfg
+    env = reg.make_env("reach", env_cfg, "cpu")
+    assert isinstance(env, FrankaReach) and env.num_envs == 4 and env.cfg is env_cfg
     log_dir = new_run_dir(str(tmp_path), "try")
     runner = reg.make_runner(env, train_cfg, log_dir, "cpu")
     assert isinstance(runner, GraspGymRunner) and log_dir.endswith("_try")
@@ -60,7 +62,7 @@ def test_make_env_and_runner_write_the_run_folder(tmp_path, capsys):
     runner.current_learning_iteration = 3
     runner.save(os.path.join(log_dir, "model_3.pt"))
     # resume: a new folder that records its parent checkpoint
-    _, resume_cfg = reg.get_cfgs("fake")
+    _, resume_cfg = reg.get_cfgs("reach")
     resume_cfg.runner.resume, resume_cfg.runner.resume_path = True, os.path.join(log_dir, "model_3.pt")
     again = new_run_dir(str(tmp_path), "again")
     runner2 = reg.make_runner(env, resume_cfg, again, "cpu")
@@ -68,13 +70,12 @@ def test_make_env_and_runner_write_the_run_folder(tmp_path, capsys):
     with open(os.path.join(again, "resumed_from.txt")) as f:
         assert f.read().strip() == os.path.join(log_dir, "model_3.pt")
     assert "Loading model from:" in capsys.readouterr().out
-    runner3 = reg.make_runner(env, reg.get_cfgs("fake")[1], None, "cpu")
+    runner3 = reg.make_runner(env, reg.get_cfgs("reach")[1], None, "cpu")
     assert runner3.logger.log_dir is None and len(os.listdir(tmp_path)) == 2
 
 
 def test_a_failed_resume_or_an_unwritable_folder_leaves_nothing(tmp_path):
     reg = TaskRegistry()
-    reg.register("fake", FakeEnv, ChildCfg, SmallPPO)
     env = small_env()
     blocker = tmp_path / "file"
     blocker.write_text("")

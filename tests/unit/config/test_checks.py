@@ -1,7 +1,7 @@
 """Number checks: every number of a config finite, the fields with a range inside it, the field named."""
 
 import pytest
-from fakes import ChildCfg, SmallPPO
+from small_configs import ChildCfg, SmallPPO
 
 from grasp_gym.config import check_numbers
 

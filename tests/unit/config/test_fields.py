@@ -3,7 +3,7 @@
 import inspect
 
 import pytest
-from fakes import ChildCfg
+from small_configs import ChildCfg
 
 from grasp_gym.config import class_to_dict, update_class_from_dict
 from grasp_gym.envs.base.base_task_config import BaseTaskCfg

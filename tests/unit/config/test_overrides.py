@@ -1,7 +1,7 @@
 """--set overrides: literals parsed by the default's type, unknown paths and wrong types rejected."""
 
 import pytest
-from fakes import ChildCfg
+from small_configs import ChildCfg
 
 from grasp_gym.config import apply_overrides
 from grasp_gym.envs.base.base_task_config import BaseTaskCfgPPO

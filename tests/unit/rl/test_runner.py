@@ -4,7 +4,7 @@ import os
 
 import pytest
 import torch
-from fakes import SmallPPO, small_env
+from small_configs import SmallPPO, small_env
 
 from grasp_gym.rl.checkpoints import CheckpointError
 from grasp_gym.rl.runner import GraspGymRunner
@@ -12,7 +12,7 @@ from grasp_gym.rl.runner_cfg import train_cfg_to_runner_dict
 
 
 def make_runner(log_dir=None):
-    """A CPU GraspGymRunner with tiny networks on a fake env."""
+    """A CPU GraspGymRunner with tiny networks on the reach task's env of 4 worlds."""
     return GraspGymRunner(small_env(), train_cfg_to_runner_dict(SmallPPO()), log_dir, device="cpu")
 
 
@@ -20,19 +20,20 @@ def test_runner_checkpoints_env_state(tmp_path):
     env = small_env()
     runner = GraspGymRunner(env, train_cfg_to_runner_dict(SmallPPO()), None, device="cpu")
     runner.learn(2)
-    env.counter = 123
+    assert env.common_step_counter == 2 * 4  # 2 iterations of 4 steps (SmallPPO)
+    env.common_step_counter = 123
     runner.save(str(tmp_path / "model_1.pt"), infos={"note": 1})
     saved = torch.load(tmp_path / "model_1.pt", weights_only=True)
-    assert saved["infos"]["env_state"]["counter"] == 123 and saved["infos"]["note"] == 1
+    assert saved["infos"]["env_state"]["common_step_counter"] == 123 and saved["infos"]["note"] == 1
     env2 = small_env()
     runner2 = GraspGymRunner(env2, train_cfg_to_runner_dict(SmallPPO()), None, device="cpu")
     runner2.load(str(tmp_path / "model_1.pt"))
-    assert env2.counter == 123 and runner2.current_learning_iteration == 1
+    assert env2.common_step_counter == 123 and runner2.current_learning_iteration == 1
     env3 = small_env()
     GraspGymRunner(env3, train_cfg_to_runner_dict(SmallPPO()), None).load(
         str(tmp_path / "model_1.pt"), load_cfg={"actor": True}
     )
-    assert env3.counter == 0  # a partial load_cfg without env_state leaves the env alone
+    assert env3.common_step_counter == 0  # a partial load_cfg without env_state leaves the env alone
 
 
 def test_learning_after_a_load_continues_after_the_loaded_iteration(tmp_path):

@@ -2,11 +2,11 @@
 
 import inspect
 
-from fakes import SmallPPO, small_env
 from rsl_rl.algorithms import PPO
 from rsl_rl.models import MLPModel
 from rsl_rl.modules.distribution import GaussianDistribution
 from rsl_rl.utils import resolve_callable
+from small_configs import SmallPPO, small_env
 
 from grasp_gym.algorithms.graphed_ppo import GraphedPPO
 from grasp_gym.envs.base.base_task_config import BaseTaskCfgPPO
