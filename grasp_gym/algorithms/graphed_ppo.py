@@ -11,6 +11,9 @@ without a host read:
 - each mini-batch is gathered into static buffers (`index_select(..., out=...)`), so on CUDA the whole step
   (actor and critic forward, loss, backward, gradient clipping, Adam) is recorded once as a CUDA graph and replayed.
 
+With `cuda_graph_act`, the rollout's act is likewise computed from static buffers and, on CUDA, replayed as one
+graph per step (act_graph.py).
+
 On the CPU the step runs eagerly (the same function), which is what the tests compare against rsl-rl's PPO.update.
 Features outside that step (recurrent models, RND, symmetry, multi-GPU, mixed precision, per-mini-batch advantage
 normalization) fall back to rsl-rl's own update, unchanged.
@@ -26,6 +29,8 @@ from rsl_rl.algorithms import PPO
 from rsl_rl.modules import EmpiricalNormalization
 from tensordict import TensorDict
 
+from grasp_gym.algorithms.act_graph import ActGraph
+
 # Bounds and factors of rsl-rl's adaptive schedule (rsl_rl/algorithms/ppo.py, rsl-rl-lib 5.5)
 _LR_MIN, _LR_MAX, _LR_FACTOR = 1e-5, 1e-2, 1.5
 
@@ -33,8 +38,18 @@ _LR_MIN, _LR_MAX, _LR_FACTOR = 1e-5, 1e-2, 1.5
 class GraphedPPO(PPO):
     """PPO whose update makes one host read per call; on CUDA each mini-batch step is a replayed CUDA graph."""
 
-    def __init__(self, actor, critic, storage, optimizer: str = "adam", cuda_graph: bool = True, **kwargs) -> None:
-        """rsl-rl's PPO arguments, plus cuda_graph (False: the same sync-free step, launched eagerly)."""
+    def __init__(
+        self,
+        actor,
+        critic,
+        storage,
+        optimizer: str = "adam",
+        cuda_graph: bool = True,
+        cuda_graph_act: bool = False,
+        **kwargs,
+    ) -> None:
+        """rsl-rl's PPO arguments, plus cuda_graph (False: the same sync-free step, launched eagerly) and
+        cuda_graph_act (the rollout's act from static buffers, recorded as a CUDA graph on CUDA: act_graph.py)."""
         if optimizer != "adam":
             raise ValueError(f"GraphedPPO steps a capturable Adam; optimizer must be 'adam', got {optimizer!r}.")
         super().__init__(actor, critic, storage, optimizer=optimizer, **kwargs)
@@ -47,7 +62,26 @@ class GraphedPPO(PPO):
         self.loss_sums = torch.zeros(3, device=self.device)  # value, surrogate, entropy
         self._static: dict | None = None
         self._graph: torch.cuda.CUDAGraph | None = None
-        self._normalizer_std: list = []
+        # the std tensors both graphs read; EmpiricalNormalization.update rebinds them (_keep_normalizer_buffers)
+        self._normalizer_std = [
+            (m, m._std)
+            for m in chain(self.actor.modules(), self.critic.modules())
+            if isinstance(m, EmpiricalNormalization)
+        ]
+        self._act_graph = ActGraph(self, record=self.on_cuda) if cuda_graph_act else None
+
+    # ------------------------------------------------------------------ rollout
+    def act(self, obs: TensorDict) -> torch.Tensor:
+        """rsl-rl's act; with cuda_graph_act, computed by the ActGraph (in the rollout's inference mode)."""
+        if self._act_graph is None or self._falls_back() or not torch.is_inference_mode_enabled():
+            return super().act(obs)
+        out = self._act_graph(obs)
+        t = self.transition
+        t.hidden_states = (None, None)  # feed-forward models (recurrent ones fall back above)
+        t.actions, t.values, t.actions_log_prob = out["actions"], out["values"], out["actions_log_prob"]
+        t.distribution_params = out["distribution_params"]
+        t.observations = obs
+        return t.actions
 
     # ------------------------------------------------------------------ update
     def _falls_back(self) -> bool:
@@ -69,6 +103,7 @@ class GraphedPPO(PPO):
             for group in self.optimizer.param_groups:
                 group["lr"] = self.learning_rate
             losses = super().update()
+            self._keep_normalizer_buffers()
             self.lr_tensor.fill_(self.learning_rate)
             for group in self.optimizer.param_groups:
                 group["lr"] = self.lr_tensor
@@ -200,11 +235,6 @@ class GraphedPPO(PPO):
         self._graph = torch.cuda.CUDAGraph()
         with torch.cuda.graph(self._graph):
             self._mini_batch_step()
-        self._normalizer_std = [
-            (m, m._std)
-            for m in chain(self.actor.modules(), self.critic.modules())
-            if isinstance(m, EmpiricalNormalization)
-        ]
 
     def _warm_up_restoring_state(self) -> None:
         """Three steps from the static buffers (compiles, allocates Adam state), then every effect undone in place."""
@@ -228,7 +258,7 @@ class GraphedPPO(PPO):
         self.optimizer.zero_grad(set_to_none=True)
 
     def _keep_normalizer_buffers(self) -> None:
-        """EmpiricalNormalization.update rebinds `_std` to a new tensor; copy it back into the one the graph reads."""
+        """EmpiricalNormalization.update rebinds `_std` to a new tensor; copy it back into the one the graphs read."""
         for module, recorded in self._normalizer_std:
             if module._std is not recorded:
                 recorded.copy_(module._std)

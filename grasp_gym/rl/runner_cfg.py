@@ -23,6 +23,8 @@ RUNNER_KEYS = (
     "max_iterations",
 )
 
+GRAPHED_PPO_KEYS = ("cuda_graph", "cuda_graph_act")  # GraphedPPO arguments that rsl-rl's PPO does not take
+
 
 def train_cfg_to_runner_dict(train_cfg) -> dict:
     """The rsl-rl-lib 5 OnPolicyRunner dict: runner fields at top level, seed, and one sub-dict per model section."""
@@ -35,20 +37,23 @@ def train_cfg_to_runner_dict(train_cfg) -> dict:
         if not isinstance(cfg.get(section), dict) or "class_name" not in cfg[section]:
             raise ValueError(f"train config needs a '{section}' section with a class_name")
     cfg.pop("runner_class_name", None)  # read by the registry, not by rsl-rl
-    _drop_cuda_graph_unless_graphed(cfg["algorithm"])
+    _drop_graphed_ppo_keys_unless_graphed(cfg["algorithm"])
     out = dict(runner)
     out["seed"] = cfg.pop("seed", None)
     out.update(cfg)  # actor, critic, algorithm (and any further section, e.g. a student/teacher pair)
     return out
 
 
-def _drop_cuda_graph_unless_graphed(algorithm: dict) -> None:
-    """`cuda_graph` is a GraphedPPO argument: left out when class_name names another class (e.g. rsl-rl's "PPO")."""
-    if "cuda_graph" not in algorithm:
+def _drop_graphed_ppo_keys_unless_graphed(algorithm: dict) -> None:
+    """`cuda_graph` and `cuda_graph_act` are GraphedPPO arguments: left out when class_name names another class
+    (e.g. rsl-rl's "PPO")."""
+    keys = [k for k in GRAPHED_PPO_KEYS if k in algorithm]
+    if not keys:
         return
     try:
         cls = resolve_callable(algorithm["class_name"])
     except (ImportError, AttributeError, ValueError):
         return  # the runner reports the unknown class itself
     if not (isinstance(cls, type) and issubclass(cls, GraphedPPO)):
-        algorithm.pop("cuda_graph")
+        for key in keys:
+            algorithm.pop(key)

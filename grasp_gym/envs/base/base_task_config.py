@@ -135,6 +135,7 @@ class BaseTaskCfgPPO(BaseConfig):
         # per update at 8192 envs on an H100, docs/performance.md). "PPO" selects rsl-rl's own class.
         class_name = "grasp_gym.algorithms.graphed_ppo:GraphedPPO"
         cuda_graph = True  # GraphedPPO only: False launches the same step eagerly
+        cuda_graph_act = False  # GraphedPPO only: the rollout's act replayed as one CUDA graph (act_graph.py)
         value_loss_coef = 1.0
         # tuned: rsl-rl's default True clips each value update to +-clip_param (0.2) in absolute units, against
         # values of order 300 here; with it off 9 of 10 seeds over the four configs grasp in >= 90 % of episodes,

@@ -165,3 +165,63 @@ def test_checkpoint_round_trip_with_plain_ppo():
 def test_other_optimizers_are_refused():
     with pytest.raises(ValueError, match="optimizer must be 'adam'"):
         _pair(optimizer="sgd")
+
+
+def _models():
+    torch.manual_seed(0)
+    obs = _obs(torch.Generator().manual_seed(1))
+    groups = {"actor": ["policy"], "critic": ["critic"]}
+    dist = {"class_name": "GaussianDistribution", "init_std": 0.5}
+    actor = SpikingModel(obs, groups, "actor", NUM_ACTIONS, obs_normalization=True, distribution_cfg=dist)
+    return obs, actor, SpikingModel(obs, groups, "critic", 1, obs_normalization=True)
+
+
+def test_act_from_static_buffers_stores_what_rsl_rl_act_stores():
+    obs, actor, critic = _models()
+    algs = []
+    for cls, kwargs in ((PPO, {}), (GraphedPPO, {"cuda_graph_act": True})):
+        storage = RolloutStorage("rl", NUM_ENVS, STEPS, obs, [NUM_ACTIONS], "cpu")
+        algs.append(cls(copy.deepcopy(actor), copy.deepcopy(critic), storage, device="cpu", **kwargs))
+    reference, graphed = algs
+    gen = torch.Generator().manual_seed(2)
+    returned = []
+    for step in range(STEPS):
+        step_obs = _obs(gen)
+        rewards, dones = torch.randn(NUM_ENVS, generator=gen), torch.rand(NUM_ENVS, generator=gen) < 0.1
+        time_outs = (torch.rand(NUM_ENVS, generator=gen) < 0.2).float()  # bootstrapping reads the stored values
+        for alg in algs:
+            torch.manual_seed(100 + step)  # the same action noise for both
+            with torch.inference_mode():
+                actions = alg.act(step_obs)
+                alg.process_env_step(step_obs, rewards, dones, {"time_outs": time_outs})
+            if alg is graphed:
+                returned.append(actions)
+    assert graphed._act_graph.calls == STEPS
+    assert all(a is graphed._act_graph.out["actions"] for a in returned)  # one buffer, overwritten every step
+    ref, ours = reference.storage, graphed.storage
+    for name in ("actions", "values", "actions_log_prob", "rewards", "dones"):
+        assert torch.equal(getattr(ours, name), getattr(ref, name)), name
+    for mine, theirs in zip(ours.distribution_params, ref.distribution_params):
+        assert torch.equal(mine, theirs)
+    assert torch.equal(ours.observations["policy"], ref.observations["policy"])
+    assert not torch.equal(ours.actions[0], ours.actions[1])  # the storage copied each step's buffer
+    with torch.inference_mode():  # other observation groups than the recorded ones: one-line error
+        with pytest.raises(ValueError, match="the recorded act reads"):
+            graphed.act(TensorDict({"policy": torch.zeros(NUM_ENVS, 18)}, batch_size=[NUM_ENVS]))
+    graphed.act(_obs(gen))  # outside the rollout's inference mode: rsl-rl's own act, not the buffers
+    assert graphed._act_graph.calls == STEPS
+
+
+@pytest.mark.parametrize("fallback", [False, True])
+def test_the_graphs_keep_reading_the_normalizer_std_after_an_update(fallback):
+    # EmpiricalNormalization.update assigns a new _std tensor; a recorded graph reads the old one, so it is copied
+    # back into that one, in GraphedPPO's update and in rsl-rl's (the fallback)
+    _, graphed = _pair(num_learning_epochs=1, num_mini_batches=2, normalize_advantage_per_mini_batch=fallback)
+    recorded = [(m, m._std) for m, _ in graphed._normalizer_std]
+    assert len(recorded) == 2  # the actor's and the critic's
+    before = [std.clone() for _, std in recorded]
+    graphed.update()
+    for (module, std), old in zip(recorded, before):
+        assert module._std is std
+        assert not torch.equal(std, old)  # the rollout moved the statistics
+        torch.testing.assert_close(std, torch.sqrt(module._var))

@@ -24,10 +24,12 @@ def test_runner_dict_matches_rsl_rl():
     ppo_params -= {"self", "actor", "critic", "storage", "device", "kwargs"}
     alg = dict(d["algorithm"])
     assert resolve_callable(alg.pop("class_name")) is GraphedPPO and set(alg) <= ppo_params
-    assert alg["cuda_graph"] is True
+    assert alg["cuda_graph"] is True and alg["cuda_graph_act"] is False
     plain = BaseTaskCfgPPO()
-    plain.algorithm.class_name = "PPO"  # rsl-rl's own class does not take GraphedPPO's cuda_graph
-    assert "cuda_graph" not in train_cfg_to_runner_dict(plain)["algorithm"]
+    plain.algorithm.class_name = "PPO"  # rsl-rl's own class takes neither of GraphedPPO's graph flags
+    plain_alg = train_cfg_to_runner_dict(plain)["algorithm"]
+    assert "cuda_graph" not in plain_alg and "cuda_graph_act" not in plain_alg
+    assert set(plain_alg) - {"class_name"} <= set(inspect.signature(PPO.__init__).parameters)
     mlp_params = set(inspect.signature(MLPModel.__init__).parameters)
     for model in ("actor", "critic"):
         assert d[model]["class_name"] == "MLPModel"
