@@ -94,8 +94,12 @@ def speedrun(args) -> dict:
     clock.lap("runner_build")
     warm_up_env(env)
     clock.lap("env_warm_up")
-    with torch.inference_mode():
-        runner.alg.act(env.get_observations().to(args.rl_device))
+    obs = env.get_observations().to(args.rl_device)
+    if hasattr(runner.alg, "prepare_act"):  # GraphedPPO: also records the act graph (cuda_graph_act)
+        runner.alg.prepare_act(obs)
+    else:
+        with torch.inference_mode():
+            runner.alg.act(obs)
     clock.lap("policy_warm_up")
     if hasattr(runner.alg, "prepare_update"):  # GraphedPPO: the update's compile and graph recording
         runner.alg.prepare_update()

@@ -83,6 +83,14 @@ class GraphedPPO(PPO):
         t.observations = obs
         return t.actions
 
+    def prepare_act(self, obs: TensorDict) -> None:
+        """Do the rollout act's one-off work now (the inference graph of a torch.compile'd model; with
+        cuda_graph_act on CUDA, the eager calls and the recording), acting on obs as many times as that takes."""
+        with torch.inference_mode():
+            self.act(obs)
+            while self._act_graph is not None and self._act_graph.record and self._act_graph.graph is None:
+                self.act(obs)
+
     # ------------------------------------------------------------------ update
     def _falls_back(self) -> bool:
         """True where the update needs what the graphed step does not do (then rsl-rl's own update runs)."""

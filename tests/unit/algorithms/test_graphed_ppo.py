@@ -184,6 +184,9 @@ def test_act_from_static_buffers_stores_what_rsl_rl_act_stores():
         algs.append(cls(copy.deepcopy(actor), copy.deepcopy(critic), storage, device="cpu", **kwargs))
     reference, graphed = algs
     gen = torch.Generator().manual_seed(2)
+    graphed.prepare_act(_obs(gen))  # speedrun's warm-up: on the CPU one act, nothing to record, nothing stored
+    assert (graphed._act_graph.calls, graphed._act_graph.graph, graphed.storage.step) == (1, None, 0)
+    graphed._act_graph.calls = 0
     returned = []
     for step in range(STEPS):
         step_obs = _obs(gen)
