@@ -76,13 +76,17 @@ class ActGraph:
             buffer.copy_(p)
 
     def _record(self) -> None:
-        """One call on a side stream (capture needs its lazy work done), then the call recorded as a graph."""
-        side = torch.cuda.Stream()
-        side.wait_stream(torch.cuda.current_stream())
-        with torch.cuda.stream(side):
-            self._act_into_buffers()
-        torch.cuda.current_stream().wait_stream(side)
-        graph = torch.cuda.CUDAGraph()
-        with torch.cuda.graph(graph):
-            self._act_into_buffers()
-        self.graph = graph
+        self.graph = record_graph(warm_up=self._act_into_buffers, step=self._act_into_buffers)
+
+
+def record_graph(warm_up, step) -> torch.cuda.CUDAGraph:
+    """warm_up() on a side stream (capture needs the lazy work of a first call done), then step() recorded."""
+    side = torch.cuda.Stream()
+    side.wait_stream(torch.cuda.current_stream())
+    with torch.cuda.stream(side):
+        warm_up()
+    torch.cuda.current_stream().wait_stream(side)
+    graph = torch.cuda.CUDAGraph()
+    with torch.cuda.graph(graph):
+        step()
+    return graph

@@ -29,7 +29,7 @@ from rsl_rl.algorithms import PPO
 from rsl_rl.modules import EmpiricalNormalization
 from tensordict import TensorDict
 
-from grasp_gym.algorithms.act_graph import ActGraph
+from grasp_gym.algorithms.act_graph import ActGraph, record_graph
 
 # Bounds and factors of rsl-rl's adaptive schedule (rsl_rl/algorithms/ppo.py, rsl-rl-lib 5.5)
 _LR_MIN, _LR_MAX, _LR_FACTOR = 1e-5, 1e-2, 1.5
@@ -234,15 +234,8 @@ class GraphedPPO(PPO):
 
     # ------------------------------------------------------------------ CUDA graph
     def _record_graph(self) -> None:
-        """Warm up on a side stream, then record one step."""
-        side = torch.cuda.Stream()
-        side.wait_stream(torch.cuda.current_stream())
-        with torch.cuda.stream(side):
-            self._warm_up_restoring_state()
-        torch.cuda.current_stream().wait_stream(side)
-        self._graph = torch.cuda.CUDAGraph()
-        with torch.cuda.graph(self._graph):
-            self._mini_batch_step()
+        """Warm up on a side stream (every effect undone), then record one step."""
+        self._graph = record_graph(warm_up=self._warm_up_restoring_state, step=self._mini_batch_step)
 
     def _warm_up_restoring_state(self) -> None:
         """Three steps from the static buffers (compiles, allocates Adam state), then every effect undone in place."""
