@@ -123,6 +123,8 @@ class FrankaGraspCfgPPO(BaseTaskCfgPPO):
         obs_normalization = True
         snn_timesteps = 8
         encoder = "direct"  # current injection; "lcc" = the paper's latency spike code (docs/spiking.md)
+        encoder_low = -3.0  # LCC's min-max bounds in normalized units; one spike in T steps = T - 1 bins between them
+        encoder_high = 3.0
 
     class critic(BaseTaskCfgPPO.critic):
         class_name = "grasp_gym.modules.spiking:SpikingModel"
@@ -130,6 +132,8 @@ class FrankaGraspCfgPPO(BaseTaskCfgPPO):
         obs_normalization = True
         snn_timesteps = 8
         encoder = "direct"  # current injection; "lcc" = the paper's latency spike code (docs/spiking.md)
+        encoder_low = -3.0  # LCC's min-max bounds in normalized units; one spike in T steps = T - 1 bins between them
+        encoder_high = 3.0
 
     class runner(BaseTaskCfgPPO.runner):
         experiment_name = "franka_grasp_snn"

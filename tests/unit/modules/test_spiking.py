@@ -12,10 +12,13 @@ from rsl_rl.env import VecEnv
 from rsl_rl.runners import OnPolicyRunner
 from tensordict import TensorDict
 
+from grasp_gym.config import apply_overrides
+from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspCfg, FrankaGraspSnnLccCfgPPO
 from grasp_gym.modules.encoders import LatencyEncoder, lcc_encode, lcc_spike_times
 from grasp_gym.modules.network import SpikingNetwork
 from grasp_gym.modules.neurons import LIFNeurons, NLIFNeurons, SurrogateSpike
 from grasp_gym.modules.spiking import SpikingModel
+from grasp_gym.rl.runner_cfg import train_cfg_to_runner_dict
 
 SNN = "grasp_gym.modules.spiking:SpikingModel"
 
@@ -168,6 +171,21 @@ def _rollout_and_update(alg: PPO, env: _RandomEnv, steps: int) -> dict:
             alg.process_env_step(obs, rewards, dones, extras)
         alg.compute_returns(obs)
     return alg.update()
+
+
+def test_lcc_bounds_set_on_the_command_line_reach_both_encoders():
+    train_cfg = FrankaGraspSnnLccCfgPPO()
+    overrides = ["actor.encoder_low=-1.5", "actor.encoder_high=1", "critic.encoder_low=-2", "critic.hidden_dims=[8]"]
+    apply_overrides(FrankaGraspCfg(), train_cfg, ["train." + item for item in overrides + ["actor.hidden_dims=[8]"]])
+    cfg = train_cfg_to_runner_dict(train_cfg)
+    cfg.update(obs_groups={"actor": ["policy"], "critic": ["critic"]}, multi_gpu=None)
+    env = _RandomEnv()
+    alg = PPO.construct_algorithm(env.get_observations(), env, cfg, "cpu")
+    actor, critic = alg.actor.snn.encoder, alg.critic.snn.encoder
+    assert actor.low.tolist() == [-1.5] * 5 and actor.high.tolist() == [1.0] * 5
+    assert critic.low.tolist() == [-2.0] * 7 and critic.high.tolist() == [3.0] * 7  # the default upper bound
+    # 0.25 lies 1.75 / 2.5 of the way up the actor's range: spike time floor((1 - 0.7) * 7) = 2
+    assert actor(torch.full((1, 5), 0.25))[:, 0, 0].tolist() == [0, 0, 1, 0, 0, 0, 0, 0]
 
 
 @pytest.mark.parametrize("encoder", ["direct", "lcc"])
