@@ -176,7 +176,7 @@ def _rollout_and_update(alg: PPO, env: _RandomEnv, steps: int) -> dict:
 def test_lcc_bounds_set_on_the_command_line_reach_both_encoders():
     train_cfg = FrankaGraspSnnLccCfgPPO()
     overrides = ["actor.encoder_low=-1.5", "actor.encoder_high=1", "critic.encoder_low=-2"]
-    overrides += ["actor.hidden_dims=[8]", "critic.hidden_dims=[8]"]  # small networks; the bounds do not depend on it
+    overrides += ["actor.hidden_dims=[8]", "critic.hidden_dims=[8]"]  # small networks: the bounds are width-free
     apply_overrides(FrankaGraspCfg(), train_cfg, ["train." + item for item in overrides])
     cfg = train_cfg_to_runner_dict(train_cfg)
     cfg.update(obs_groups={"actor": ["policy"], "critic": ["critic"]}, multi_gpu=None)
