@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import torch
 from tensordict import TensorDict
+from torch.distributions import Normal
 
 EAGER_CALLS = 2  # before recording: the compiled SNN builds its inference graph, cuBLAS its handles
 
@@ -55,7 +56,8 @@ class ActGraph:
     def _act(self) -> tuple:
         """rsl-rl's PPO.act arithmetic (rsl_rl/algorithms/ppo.py, rsl-rl-lib 5) on the static observations."""
         actor, critic = self.alg.actor, self.alg.critic
-        actions = actor(self.obs, stochastic_output=True)
+        actor.distribution.update(actor.mlp(actor.get_latent(self.obs)))  # MLPModel.forward, stochastic, unmasked
+        actions = sample(actor.distribution._distribution)
         values = critic(self.obs)
         log_prob = actor.get_output_log_prob(actions)
         return actions, values, log_prob, tuple(actor.output_distribution_params)
@@ -77,6 +79,15 @@ class ActGraph:
 
     def _record(self) -> None:
         self.graph = record_graph(warm_up=self._act_into_buffers, step=self._act_into_buffers)
+
+
+def sample(distribution: torch.distributions.Distribution) -> torch.Tensor:
+    """distribution.sample(), recordable in a CUDA graph: a Normal's torch.normal(loc, scale) checks scale >= 0 on the
+    host first (a sync that capture refuses); the rest of it is exactly this (ATen's normal_out_impl), bit for bit."""
+    with torch.no_grad():
+        if isinstance(distribution, Normal):
+            return torch.randn_like(distribution.loc).mul_(distribution.scale).add_(distribution.loc)
+        return distribution.sample()
 
 
 def record_graph(warm_up, step) -> torch.cuda.CUDAGraph:

@@ -13,7 +13,9 @@ from rsl_rl.algorithms import PPO
 from rsl_rl.models import MLPModel
 from rsl_rl.storage import RolloutStorage
 from tensordict import TensorDict
+from torch.distributions import Beta, Normal
 
+from grasp_gym.algorithms.act_graph import sample
 from grasp_gym.algorithms.graphed_ppo import GraphedPPO
 from grasp_gym.modules.spiking import SpikingModel
 
@@ -228,3 +230,17 @@ def test_the_graphs_keep_reading_the_normalizer_std_after_an_update(fallback):
         assert module._std is std
         assert not torch.equal(std, old)  # the rollout moved the statistics
         torch.testing.assert_close(std, torch.sqrt(module._var))
+
+
+def test_the_recordable_sample_draws_what_rsl_rl_s_normal_sample_draws():
+    # torch.normal checks std >= 0 on the host, which CUDA-graph capture refuses; act_graph.sample skips only that
+    loc, scale = torch.randn(NUM_ENVS, NUM_ACTIONS), torch.rand(NUM_ACTIONS) + 0.1  # rsl-rl: per-action std
+    draws = []
+    for draw in (lambda d: d.sample(), sample):
+        torch.manual_seed(5)
+        draws.append(draw(Normal(loc, scale)))
+    assert torch.equal(draws[0], draws[1]) and draws[1].shape == (NUM_ENVS, NUM_ACTIONS)
+    torch.manual_seed(5)
+    beta = sample(Beta(torch.ones(3), torch.ones(3)))  # other distributions: their own sample
+    torch.manual_seed(5)
+    assert torch.equal(beta, Beta(torch.ones(3), torch.ones(3)).sample())
