@@ -1,43 +1,50 @@
-# franka_grasp_snn_lcc_seed1: where model_499.pt came from (provenance), its evaluation over 1000 episodes on the
+# franka_grasp_snn_lcc_seed1: where model_260.pt came from (provenance), its evaluation over 1000 episodes on the
 # card that trained it, and the run's full env and train configs (pretrained/README.md)
 provenance:
   task: franka_grasp_snn_lcc
   seed: 1
-  card: NVIDIA H100 80GB HBM3
-  git_commit: 122ec7c8403c71a94713a22b1390bd07423f8d81
-  checkpoint: model_499.pt
-  concurrent_runs: 1
-  iterations: 500
-  train_s: 178.5
-  command: python scripts/speedrun.py --task franka_grasp_snn_lcc --seed 1 --max_train_s
-    150 --chunk 100 --max_iterations 3000 --keep_training --headless
-  overrides: []
+  card: NVIDIA H200
+  git_commit: 5126fa43c492e32d5a4a307cf3e25a75c0a5a09a
+  checkpoint: model_260.pt
+  concurrent_runs: 2
+  iterations: 261
+  train_s: 240.3
+  command: python scripts/speedrun.py --task franka_grasp_snn_lcc --seed 1 --headless
+    --max_train_s 240 --chunk 50 --keep_training --max_iterations 3000 --save_best
+    --set train.actor.encoder_low=-1.5 --set train.actor.encoder_high=1.5 --set train.critic.encoder_low=-1.5
+    --set train.critic.encoder_high=1.5 --set train.runner.experiment_name=franka_grasp_snn_lcc_narrow
+  overrides:
+  - train.actor.encoder_low=-1.5
+  - train.actor.encoder_high=1.5
+  - train.critic.encoder_low=-1.5
+  - train.critic.encoder_high=1.5
+  - train.runner.experiment_name=franka_grasp_snn_lcc_narrow
 evaluation:
   episodes: 1000
   num_envs: 1000
   episode_length_s: 10.0
-  mean_return: 2608.851
-  std_return: 1248.6308196576756
-  terminated: 8
-  mean_return_grip_geom: 298.72290625
-  mean_return_pose: 48.35175390625
-  mean_return_pose_penalty: -48.77387109375
-  mean_return_prox_align: 1321.54
-  mean_return_task: 989.01
-  grasp_successes: 540
-  grasp_rate: 0.54
+  mean_return: 2898.605
+  std_return: 977.2209238319648
+  terminated: 98
+  mean_return_grip_geom: 260.82215625
+  mean_return_pose: 95.4336484375
+  mean_return_pose_penalty: -15.149291015625
+  mean_return_prox_align: 1329.9635
+  mean_return_task: 1227.535
+  grasp_successes: 910
+  grasp_rate: 0.91
   grasp_ci:
-  - 0.5090152862022621
-  - 0.5706785731188935
-  lift_successes: 158
-  lift_rate: 0.158
+  - 0.8906582073569279
+  - 0.926203850684917
+  lift_successes: 9
+  lift_rate: 0.009
   lift_ci:
-  - 0.13670765691270592
-  - 0.1819098458914138
-  mean_time_to_grasp_s: 1.4398148148148149
+  - 0.0047420606674770625
+  - 0.01701581616533807
+  mean_time_to_grasp_s: 1.6849890109890109
   steps: 500
-  wall_s: 1.913225452000006
-  episodes_per_s: 522.6775542603417
+  wall_s: 3.53881993899995
+  episodes_per_s: 282.5800739335142
 env_cfg:
   env:
     num_envs: 8192
@@ -272,6 +279,8 @@ train_cfg:
       std_type: scalar
     snn_timesteps: 8
     encoder: lcc
+    encoder_low: -1.5
+    encoder_high: 1.5
   critic:
     class_name: grasp_gym.modules.spiking:SpikingModel
     hidden_dims:
@@ -280,9 +289,12 @@ train_cfg:
     obs_normalization: true
     snn_timesteps: 8
     encoder: lcc
+    encoder_low: -1.5
+    encoder_high: 1.5
   algorithm:
     class_name: grasp_gym.algorithms.graphed_ppo:GraphedPPO
     cuda_graph: true
+    cuda_graph_act: false
     value_loss_coef: 1.0
     use_clipped_value_loss: false
     clip_param: 0.2
@@ -308,7 +320,7 @@ train_cfg:
     logger: tensorboard
     check_for_nan: false
     torch_compile_mode: null
-    experiment_name: franka_grasp_snn_lcc
+    experiment_name: franka_grasp_snn_lcc_narrow
     run_name: ''
     resume: false
     load_run: -1
