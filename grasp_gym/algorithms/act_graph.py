@@ -13,8 +13,8 @@ process_env_step, before it acts again.
 from __future__ import annotations
 
 import torch
+from rsl_rl.modules.distribution import GaussianDistribution
 from tensordict import TensorDict
-from torch.distributions import Normal
 
 EAGER_CALLS = 2  # before recording: the compiled SNN builds its inference graph, cuBLAS its handles
 
@@ -57,7 +57,7 @@ class ActGraph:
         """rsl-rl's PPO.act arithmetic (rsl_rl/algorithms/ppo.py, rsl-rl-lib 5) on the static observations."""
         actor, critic = self.alg.actor, self.alg.critic
         actor.distribution.update(actor.mlp(actor.get_latent(self.obs)))  # MLPModel.forward, stochastic, unmasked
-        actions = sample(actor.distribution._distribution)
+        actions = sample(actor.distribution)
         values = critic(self.obs)
         log_prob = actor.get_output_log_prob(actions)
         return actions, values, log_prob, tuple(actor.output_distribution_params)
@@ -81,13 +81,15 @@ class ActGraph:
         self.graph = record_graph(warm_up=self._act_into_buffers, step=self._act_into_buffers)
 
 
-def sample(distribution: torch.distributions.Distribution) -> torch.Tensor:
-    """distribution.sample(), recordable in a CUDA graph: a Normal's torch.normal(loc, scale) checks scale >= 0 on the
-    host first (a sync that capture refuses); the rest of it is exactly this (ATen's normal_out_impl), bit for bit."""
-    with torch.no_grad():
-        if isinstance(distribution, Normal):
-            return torch.randn_like(distribution.loc).mul_(distribution.scale).add_(distribution.loc)
+def sample(distribution) -> torch.Tensor:
+    """rsl-rl's distribution.sample(), recordable in a CUDA graph: a Gaussian's torch.normal(mean, std) checks
+    std >= 0 on the host first (a sync that capture refuses); the rest of it is exactly this (ATen's normal_out_impl),
+    bit for bit. Other distributions sample as rsl-rl does."""
+    if not isinstance(distribution, GaussianDistribution):
         return distribution.sample()
+    with torch.no_grad():
+        mean, std = distribution.mean, distribution.std
+        return torch.randn_like(mean).mul_(std).add_(mean)
 
 
 def record_graph(warm_up, step) -> torch.cuda.CUDAGraph:

@@ -11,9 +11,9 @@ import pytest
 import torch
 from rsl_rl.algorithms import PPO
 from rsl_rl.models import MLPModel
+from rsl_rl.modules.distribution import BetaDistribution, GaussianDistribution
 from rsl_rl.storage import RolloutStorage
 from tensordict import TensorDict
-from torch.distributions import Beta, Normal
 
 from grasp_gym.algorithms.act_graph import sample
 from grasp_gym.algorithms.graphed_ppo import GraphedPPO
@@ -232,15 +232,14 @@ def test_the_graphs_keep_reading_the_normalizer_std_after_an_update(fallback):
         torch.testing.assert_close(std, torch.sqrt(module._var))
 
 
-def test_the_recordable_sample_draws_what_rsl_rl_s_normal_sample_draws():
+def test_the_recordable_sample_draws_what_rsl_rl_s_sample_draws():
     # torch.normal checks std >= 0 on the host, which CUDA-graph capture refuses; act_graph.sample skips only that
-    loc, scale = torch.randn(NUM_ENVS, NUM_ACTIONS), torch.rand(NUM_ACTIONS) + 0.1  # rsl-rl: per-action std
-    draws = []
-    for draw in (lambda d: d.sample(), sample):
-        torch.manual_seed(5)
-        draws.append(draw(Normal(loc, scale)))
-    assert torch.equal(draws[0], draws[1]) and draws[1].shape == (NUM_ENVS, NUM_ACTIONS)
-    torch.manual_seed(5)
-    beta = sample(Beta(torch.ones(3), torch.ones(3)))  # other distributions: their own sample
-    torch.manual_seed(5)
-    assert torch.equal(beta, Beta(torch.ones(3), torch.ones(3)).sample())
+    for distribution in (GaussianDistribution(NUM_ACTIONS, init_std=0.7), BetaDistribution(NUM_ACTIONS)):
+        input_dim = distribution.input_dim  # rsl-rl's Beta: [2, NUM_ACTIONS] (alpha and beta)
+        distribution.update(torch.randn(NUM_ENVS, *(input_dim if isinstance(input_dim, list) else [input_dim])))
+        draws = []
+        for draw in (type(distribution).sample, sample):
+            torch.manual_seed(5)
+            draws.append(draw(distribution))
+        assert torch.equal(draws[0], draws[1]) and draws[1].shape == (NUM_ENVS, NUM_ACTIONS)
+        assert not torch.equal(sample(distribution), sample(distribution))  # each draw is new noise
