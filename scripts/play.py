@@ -150,6 +150,7 @@ def play(args) -> dict | None:
         raise ValueError("--curve evaluates every checkpoint: it cannot go with --no_eval")
     progress = not args.no_progress
     backend = select_gl_backend() if args.video else None  # before anything imports mujoco
+    from grasp_gym.envs.base.domain_rand import evaluation_ranges
     from grasp_gym.eval.evaluation import evaluate_policy, format_table
     from grasp_gym.eval.export import export_policy
     from grasp_gym.eval.video import make_renderer, record_video
@@ -171,6 +172,7 @@ def play(args) -> dict | None:
     # step on a fresh GPU (docs/performance.md); --set sim.compile_env_step=true still asks for it
     if not any(item.startswith("sim.compile_env_step=") for item in args.overrides):
         env_cfg.sim.compile_env_step = False
+    evaluation_ranges(env_cfg.domain_rand)  # a ramp is for training: play draws from the task's full ranges
     set_seed(train_cfg.seed)  # the same episodes at every call
     env = task_registry.make_env(args.task, env_cfg, args.sim_device, args.headless)
     if args.video:

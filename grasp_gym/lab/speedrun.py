@@ -118,12 +118,16 @@ def train_with_evaluations(
             # every success rate, not only the timed one: a pick run that never grasps shows it
             **{k: v for k, v in result.items() if k.endswith("_rate")},
         }
+        dr = getattr(runner.env, "domain_rand", None)
+        if dr is not None and dr.ramping:  # how much of its randomization training had reached
+            point["dr_strength"] = float(dr.strength)
         points.append(point)
         if best_path is not None and (best is None or point[metric] > best[metric]):
             os.makedirs(os.path.dirname(best_path) or ".", exist_ok=True)
             runner.save(best_path)
             best = {"iteration": point["iteration"], metric: point[metric], "checkpoint": best_path}
         others = ", ".join(f"{k} {100 * v:.1f} %" for k, v in point.items() if k.endswith("_rate") and k != metric)
+        others += f", dr_strength {point['dr_strength']:.2f}" if "dr_strength" in point else ""
         print(
             f"[speedrun] it {point['iteration']}: {metric} {100 * point[metric]:.1f} % after {train_s:.1f} s of "
             f"training ({point['process_s']:.1f} s from start, evaluations excluded); {others}",

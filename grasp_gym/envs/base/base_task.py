@@ -98,6 +98,8 @@ class BaseTask(TaskHooks, VecEnv):
             else None
         )
         self.obs_builder = ObservationBuilder(cfg, dev)
+        if self.domain_rand is not None and self.domain_rand.ramping:
+            self.obs_builder.noise_gain = self.domain_rand.strength  # the ramp scales the noise too
         self.episode_stats = EpisodeStats(
             list(self.reward_scales) + self._episode_metric_names(), n, dev, cfg.env.log_interval
         )
@@ -260,6 +262,8 @@ class BaseTask(TaskHooks, VecEnv):
         """Masked reset: sample new states (and physical parameters) for the envs in mask, write them into the
         simulation."""
         if self.domain_rand is not None:
+            if self.domain_rand.ramping:  # before the outcome is cleared: the finished episodes move the ramp
+                self.domain_rand.advance_ramp(mask, self._episode_outcome())
             self.domain_rand.resample(mask)  # first: the reset state may depend on them (the cube's rest height)
         qpos, qvel, ctrl = self._sample_reset_state(mask)
         self.sim.reset_worlds(mask, qpos, qvel, ctrl)
@@ -323,4 +327,6 @@ class BaseTask(TaskHooks, VecEnv):
         log = self._step_log()
         if self.curriculum is not None:
             log.update(self.curriculum.log())
+        if self.domain_rand is not None:
+            log.update(self.domain_rand.log())
         return log

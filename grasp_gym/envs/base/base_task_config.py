@@ -78,6 +78,12 @@ class BaseTaskCfg(BaseConfig):
         push_body = ""  # a body on a free joint (the cube) whose x, y velocity gets a kick every push_interval
         push_interval = 0  # decisions between two kicks of one world (0 = never)
         push_velocity = 0.0  # m/s: each kick is uniform in +-this, in x and in y
+        # the ramp (training only; evaluations use the full ranges): a strength s in [0, 1] draws every value as
+        # model value + s x (draw - model value), a world's delay with probability s, the noise times s
+        ramp_from = 1.0  # s at the first step (1 = the full ranges from the start)
+        ramp_steps = 0  # env steps from s = 0 to 1 while the success below holds (0 = s stays at ramp_from)
+        ramp_success = 0.5  # s grows only while this share of the finished episodes succeeds (a running mean)
+        ramp_metric = "grasp_success"  # the task's episode outcome that counts as a success
 
     class observations:
         policy = []  # term names, concatenated in this order into the "policy" group

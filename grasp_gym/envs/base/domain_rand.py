@@ -37,6 +37,11 @@ def per_world_fields(cfg) -> tuple:
     return tuple(sorted(names))
 
 
+def evaluation_ranges(cfg) -> None:
+    """Switch a domain_rand section's ramp off: an evaluation draws from the task's full ranges."""
+    cfg.ramp_from, cfg.ramp_steps = 1.0, 0
+
+
 def _checked_range(path: str, value, positive: bool = False, integer: bool = False) -> tuple:
     """(low, high) of one config range, or a ValueError naming the field."""
     try:
@@ -70,12 +75,15 @@ class DomainRandomizer:
             self.ranges[entry] = torch.tensor(list(pairs.values()), dtype=torch.float, device=device).reshape(-1, 2)
         self.delay_range = _checked_range("action_delay", cfg.action_delay, integer=True)
         self.max_delay = self.delay_range[1]
+        self._ramp_settings(cfg, num_envs)
         # the model's own values: factors and ratios apply to these
         self.fields = {f: sim.model_field(f) for f in per_world_fields(cfg)}  # (num_worlds, ...) views
         self.nominal = {f: view[0].clone() for f, view in self.fields.items()}
         self.values = {e: torch.ones(num_envs, len(self.ids[e]), device=device) for e in FIELDS_OF}
+        self.base = {e: torch.ones(len(self.ids[e]), device=device) for e in FIELDS_OF}  # where s = 0 draws
         for entry in _POSITIVE:  # absolute values: start at the model's
-            self.values[entry][:] = self._model_value(entry)
+            self.base[entry] = self._model_value(entry)
+            self.values[entry][:] = self.base[entry]
         ids = dict(self.ids, joint_damping=[int(mjm.jnt_dofadr[j]) for j in self.ids["joint_damping"]])  # dofs
         self.index = {e: torch.tensor(i, dtype=torch.long, device=device) for e, i in ids.items()}
         self.push_interval, self.push_velocity, self.push_dof = self._push_settings(cfg, mjm)
@@ -98,6 +106,43 @@ class DomainRandomizer:
                 and mjm.actuator_biastype[idx] == mujoco.mjtBias.mjBIAS_AFFINE
             ):
                 raise ValueError(f"domain_rand.actuator_gain: actuator '{name}' is not a position (PD) actuator")
+
+    def _ramp_settings(self, cfg, num_envs: int) -> None:
+        """The ramp's checked settings and its device state (the strength and the running success mean)."""
+        for name in ("ramp_from", "ramp_success"):
+            if not 0.0 <= float(getattr(cfg, name)) <= 1.0:
+                raise ValueError(f"domain_rand.{name} must be in [0, 1], got {getattr(cfg, name)!r}")
+        steps = cfg.ramp_steps
+        if isinstance(steps, bool) or not isinstance(steps, int) or steps < 0:
+            raise ValueError(f"domain_rand.ramp_steps must be a non-negative integer, got {steps!r}")
+        self.ramping = steps > 0 or float(cfg.ramp_from) < 1.0
+        self.ramp_metric, self.ramp_success = cfg.ramp_metric, float(cfg.ramp_success)
+        self._ramp_rate = 1.0 / steps if steps else 0.0
+        self._ema_keep = 1.0 - 1.0 / num_envs  # per finished episode: the mean spans about one episode per world
+        self.strength = torch.full((), float(cfg.ramp_from), device=self.device)
+        self.success_mean = torch.zeros((), device=self.device)
+
+    def advance_ramp(self, finished: torch.Tensor, outcome: dict) -> None:
+        """Fold the finished episodes' successes (outcome[ramp_metric]) into the running mean; grow s while it
+        holds (device ops only)."""
+        if self.ramp_metric not in outcome:
+            raise ValueError(
+                f"domain_rand.ramp_metric: {self.ramp_metric!r} is not an episode outcome of this task "
+                f"(outcomes: {', '.join(sorted(outcome))})"
+            )
+        success = outcome[self.ramp_metric].bool()
+        n = finished.sum()
+        rate = (success & finished).sum() / n.clamp(min=1)
+        keep = torch.pow(self._ema_keep, n.float())
+        self.success_mean.mul_(keep).add_((1.0 - keep) * rate)
+        grow = (self.success_mean >= self.ramp_success).float() * self._ramp_rate
+        self.strength.add_(grow).clamp_(max=1.0)
+
+    def log(self) -> dict:
+        """The ramp's scalars for extras['log'] (device tensors; none without a ramp)."""
+        if not self.ramping:
+            return {}
+        return {"DomainRand/strength": self.strength, "DomainRand/success_mean": self.success_mean}
 
     @staticmethod
     def _push_settings(cfg, mjm) -> tuple:
@@ -140,10 +185,15 @@ class DomainRandomizer:
         for entry, rng in self.ranges.items():
             if len(rng):
                 u = torch.rand(self.n, len(rng), device=self.device)
-                torch.where(m, rng[:, 0] + u * (rng[:, 1] - rng[:, 0]), self.values[entry], out=self.values[entry])
+                draw = rng[:, 0] + u * (rng[:, 1] - rng[:, 0])
+                if self.ramping:
+                    draw = self.base[entry] + self.strength * (draw - self.base[entry])
+                torch.where(m, draw, self.values[entry], out=self.values[entry])
         if self.max_delay > 0:
             low, high = self.delay_range
             draw = torch.randint(low, high + 1, (self.n,), device=self.device)
+            if self.ramping:
+                draw = torch.where(torch.rand(self.n, device=self.device) < self.strength, draw, low)
             torch.where(mask, draw, self.delay, out=self.delay)
             self.history.masked_fill_(mask.view(1, -1, 1), 0.0)  # a new episode has no past commands
         self.write()
@@ -204,11 +254,15 @@ class DomainRandomizer:
     # ------------------------------------------------------------------ checkpoints
     def state_dict(self) -> dict:
         """Every world's current parameters and delay (a resume continues with them)."""
-        return {"values": {k: v.cpu() for k, v in self.values.items()}, "delay": self.delay.cpu()}
+        ramp = {"strength": self.strength.cpu(), "success_mean": self.success_mean.cpu()}
+        return {"values": {k: v.cpu() for k, v in self.values.items()}, "delay": self.delay.cpu(), "ramp": ramp}
 
     def load_state_dict(self, state: dict) -> None:
         """Restore state_dict's values where the world count matches; else keep the fresh draws."""
         values = state.get("values", {})
+        for k, v in state.get("ramp", {}).items():  # the ramp's progress does not depend on the world count
+            if k in ("strength", "success_mean") and v.shape == ():
+                getattr(self, k).copy_(v.to(self.device))
         if state.get("delay") is None or state["delay"].shape[0] != self.n:
             return
         for k, v in values.items():

@@ -25,6 +25,7 @@ class ObservationBuilder:
         self.add_noise = cfg.noise.add_noise
         self.noise_level = cfg.noise.noise_level
         self.noise_scales = public_fields(cfg.noise.noise_scales)
+        self.noise_gain = None  # a 0-d device tensor multiplying the noise (domain_rand's ramp), or None
         if self.minmax:
             missing = [t for t in self.policy_terms + self.critic_terms if t not in self.bounds]
             if missing:
@@ -61,7 +62,8 @@ class ObservationBuilder:
         vec = self._entry_vectors(names, terms, noisy)
         x = torch.cat([terms[t] if terms[t].is_floating_point() else terms[t].float() for t in names], dim=-1)
         if vec["any_noise"]:
-            x = x + (2.0 * torch.rand_like(x) - 1.0) * vec["noise"]
+            noise = (2.0 * torch.rand_like(x) - 1.0) * vec["noise"]
+            x = x + (noise if self.noise_gain is None else noise * self.noise_gain)
         if self.minmax:
             x = ((x - vec["low"]) / vec["span"]).clamp(0.0, 1.0)
         else:
