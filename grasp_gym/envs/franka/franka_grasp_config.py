@@ -217,6 +217,11 @@ class CubeDomainRand(BaseTaskCfg.domain_rand):
     actuator_gain = {f"actuator{i}": (0.8, 1.2) for i in range(1, 8)}
     joint_damping = {f"joint{i}": (0.8, 1.2) for i in range(1, 8)}
     action_delay = (0, 1)
+    # the grasp is found on the scene's cube first: the ranges widen over 100 iterations (24 steps each) while
+    # 30 % of the finished episodes grasp (with the full ranges from the start 1 seed of 3 learned)
+    ramp_from = 0.0
+    ramp_steps = 2400
+    ramp_success = 0.3
 
 
 class CubeSensorNoise(BaseTaskCfg.noise):

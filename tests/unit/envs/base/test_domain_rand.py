@@ -17,11 +17,12 @@ from grasp_gym.envs.base.domain_rand import DomainRandomizer
 TASK = "franka_grasp_snn_dr"
 NUM_ENVS = 4
 G = 9.81
+FULL_RANGES = {"domain_rand.ramp_from": 1.0, "domain_rand.ramp_steps": 0}  # the task's ramp off: every draw in full
 
 
 @pytest.fixture(scope="module")
 def dr_env():
-    return make_cpu_env(NUM_ENVS, task=TASK)
+    return make_cpu_env(NUM_ENVS, task=TASK, **FULL_RANGES)
 
 
 def set_cube(env, edges, masses):
