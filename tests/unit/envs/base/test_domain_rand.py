@@ -12,7 +12,7 @@ import warp as wp
 from helpers import make_cpu_env
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
-from grasp_gym.envs.base.domain_rand import DomainRandomizer
+from grasp_gym.envs.base.domain_rand import DomainRandomizer, evaluation_ranges
 
 TASK = "franka_grasp_snn_dr"
 NUM_ENVS = 4
@@ -323,3 +323,20 @@ def test_an_unknown_ramp_metric_names_the_task_outcomes(dr_env):
     ramp = ramp_randomizer(dr_env, ramp_metric="pick_success")
     with pytest.raises(ValueError, match=r"'pick_success' is not an episode outcome .*grasp_success"):
         ramp.advance_ramp(torch.ones(NUM_ENVS, dtype=torch.bool), dr_env._episode_outcome())
+
+
+def test_the_dr_task_ramps_in_training_and_evaluations_draw_its_full_ranges(dr_env):
+    import grasp_gym.envs  # noqa: F401
+    from grasp_gym.registry import task_registry
+
+    cfg = task_registry.get_cfgs(TASK)[0].domain_rand
+    training = DomainRandomizer(cfg, dr_env.sim, NUM_ENVS, 7, torch.device("cpu"))
+    assert training.ramping and float(training.strength) == 0.0
+    evaluation_ranges(cfg)
+    evaluation = DomainRandomizer(cfg, dr_env.sim, NUM_ENVS, 7, torch.device("cpu"))
+    assert not evaluation.ramping and evaluation.log() == {}
+    evaluation.resample(torch.ones(NUM_ENVS, dtype=torch.bool))  # anywhere in the task's range, not at the scene's
+    low, high = cfg.body_mass["cube"]
+    mass = evaluation.values["body_mass"][:, 0]
+    assert bool(((mass >= low) & (mass <= high)).all()) and not torch.allclose(mass, torch.full_like(mass, 0.1))
+    dr_env.reset()
