@@ -30,6 +30,7 @@ from rsl_rl.modules import EmpiricalNormalization
 from tensordict import TensorDict
 
 from grasp_gym.algorithms.act_graph import ActGraph, record_graph
+from grasp_gym.algorithms.diagnostics import rollout_diagnostics, update_diagnostics
 
 # Bounds and factors of rsl-rl's adaptive schedule (rsl_rl/algorithms/ppo.py, rsl-rl-lib 5.5)
 _LR_MIN, _LR_MAX, _LR_FACTOR = 1e-5, 1e-2, 1.5
@@ -46,19 +47,41 @@ class GraphedPPO(PPO):
         optimizer: str = "adam",
         cuda_graph: bool = True,
         cuda_graph_act: bool = False,
+        critic_learning_rate: float | None = None,
+        diagnostics_interval: int = 5,
         **kwargs,
     ) -> None:
-        """rsl-rl's PPO arguments, plus cuda_graph (False: the same sync-free step, launched eagerly) and
-        cuda_graph_act (the rollout's act from static buffers, recorded as a CUDA graph on CUDA: act_graph.py)."""
+        """rsl-rl's PPO arguments, plus cuda_graph (False: the same sync-free step, launched eagerly),
+        cuda_graph_act (the rollout's act from static buffers, recorded as a CUDA graph on CUDA: act_graph.py),
+        critic_learning_rate (None: the critic shares the actor's KL-adapted rate, as in rsl-rl; a number: the
+        critic steps at that fixed rate while the KL rule adapts the actor's alone) and diagnostics_interval
+        (every how many updates `diagnostics` is measured: algorithms/diagnostics.py; 0 = never)."""
         if optimizer != "adam":
             raise ValueError(f"GraphedPPO steps a capturable Adam; optimizer must be 'adam', got {optimizer!r}.")
+        if critic_learning_rate is not None and not critic_learning_rate > 0:
+            raise ValueError(f"critic_learning_rate must be positive or None, got {critic_learning_rate!r}.")
+        if diagnostics_interval < 0:
+            raise ValueError(f"diagnostics_interval must be >= 0, got {diagnostics_interval}.")
         super().__init__(actor, critic, storage, optimizer=optimizer, **kwargs)
         self.on_cuda = torch.device(self.device).type == "cuda"
         self.cuda_graph = cuda_graph and self.on_cuda
         self.lr_tensor = torch.tensor(float(self.learning_rate), device=self.device)
-        params = list(chain(self.actor.parameters(), self.critic.parameters()))
         # a tensor lr needs capturable (CUDA) or the single-tensor path (CPU)
-        self.optimizer = torch.optim.Adam(params, lr=self.lr_tensor, capturable=self.on_cuda, foreach=self.on_cuda)
+        adam = {"capturable": self.on_cuda, "foreach": self.on_cuda}
+        if critic_learning_rate is None:
+            params = list(chain(self.actor.parameters(), self.critic.parameters()))
+            self.optimizer = torch.optim.Adam(params, lr=self.lr_tensor, **adam)
+            self.critic_lr_tensor = None
+        else:
+            self.critic_lr_tensor = torch.tensor(float(critic_learning_rate), device=self.device)
+            groups = [
+                {"params": list(self.actor.parameters()), "lr": self.lr_tensor},
+                {"params": list(self.critic.parameters()), "lr": self.critic_lr_tensor},
+            ]
+            self.optimizer = torch.optim.Adam(groups, **adam)
+        self.diagnostics_interval = int(diagnostics_interval)
+        self.num_updates = 0
+        self.diagnostics: dict[str, torch.Tensor] | None = None  # the last measurement, device tensors; see take_
         self.loss_sums = torch.zeros(3, device=self.device)  # value, surrogate, entropy
         self._static: dict | None = None
         self._graph: torch.cuda.CUDAGraph | None = None
@@ -106,16 +129,56 @@ class GraphedPPO(PPO):
 
     def update(self) -> dict[str, float]:
         """Optimization epochs over the stored rollout; returns the mean losses like rsl-rl's PPO.update."""
-        if self._falls_back():
-            self.learning_rate = float(self.lr_tensor)
-            for group in self.optimizer.param_groups:
-                group["lr"] = self.learning_rate
-            losses = super().update()
+        self.num_updates += 1
+        measure = self.diagnostics_interval > 0 and (self.num_updates - 1) % self.diagnostics_interval == 0
+        diagnostics, sample = rollout_diagnostics(self.actor, self.critic, self.storage) if measure else (None, None)
+        update_value_normalization = getattr(self.critic, "update_value_normalization", None)
+        if update_value_normalization is not None:  # a value-normalized critic learns this rollout's returns' scale
+            update_value_normalization(self.storage.returns.flatten(0, 1))
             self._keep_normalizer_buffers()
-            self.lr_tensor.fill_(self.learning_rate)
-            for group in self.optimizer.param_groups:
-                group["lr"] = self.lr_tensor
-            return losses
+        if self._falls_back():
+            losses = self._rsl_rl_update()
+        else:
+            losses = self._graphed_update()
+        # RolloutStorage.clear only rewinds its cursor: the rollout is still there to measure the update's KL on
+        self._finish_diagnostics(diagnostics, sample)
+        return losses
+
+    def take_diagnostics(self) -> dict[str, torch.Tensor] | None:
+        """The diagnostics of the last update if it measured them (then forgotten, so each is read once)."""
+        out, self.diagnostics = self.diagnostics, None
+        return out
+
+    def _finish_diagnostics(self, diagnostics: dict | None, sample: torch.Tensor | None) -> None:
+        """Add the update's KL and the learning rates to the rollout's diagnostics (before the storage clears)."""
+        if diagnostics is None:
+            return
+        diagnostics.update(update_diagnostics(self.actor, self.storage, sample))
+        diagnostics["actor/learning_rate"] = self.lr_tensor.clone()
+        if self.critic_lr_tensor is not None:
+            diagnostics["critic/learning_rate"] = self.critic_lr_tensor.clone()
+        self.diagnostics = diagnostics
+
+    def _group_lrs(self) -> list[torch.Tensor]:
+        """The lr tensor of each optimizer param group (actor and critic, or one shared)."""
+        return [self.lr_tensor] if self.critic_lr_tensor is None else [self.lr_tensor, self.critic_lr_tensor]
+
+    def _rsl_rl_update(self) -> dict[str, float]:
+        """rsl-rl's own update (features the graphed step does not do), with float learning rates meanwhile."""
+        if self.critic_lr_tensor is not None:
+            raise ValueError("critic_learning_rate needs GraphedPPO's own update; this configuration falls back")
+        self.learning_rate = float(self.lr_tensor)
+        for group in self.optimizer.param_groups:
+            group["lr"] = self.learning_rate
+        losses = super().update()
+        self._keep_normalizer_buffers()
+        self.lr_tensor.fill_(self.learning_rate)
+        for group in self.optimizer.param_groups:
+            group["lr"] = self.lr_tensor
+        return losses
+
+    def _graphed_update(self) -> dict[str, float]:
+        """The sync-free epochs over the stored rollout, one host read at the end."""
         st = self.storage
         mini_batch = st.num_envs * st.num_transitions_per_env // self.num_mini_batches
         # the same draw as rsl-rl's mini_batch_generator: one permutation, reused by every epoch
@@ -270,7 +333,7 @@ class GraphedPPO(PPO):
         """rsl-rl's checkpoint dict, with the learning rate stored as a float (loadable by plain PPO)."""
         saved = super().save()
         opt = saved["optimizer_state_dict"]
-        opt["param_groups"] = [{**g, "lr": float(self.lr_tensor)} for g in opt["param_groups"]]
+        opt["param_groups"] = [{**g, "lr": float(lr)} for g, lr in zip(opt["param_groups"], self._group_lrs())]
         return saved
 
     def load(self, loaded_dict: dict, load_cfg: dict | None, strict: bool) -> bool:
@@ -278,8 +341,8 @@ class GraphedPPO(PPO):
         needs its optimizer flags fitted first: GraspGymRunner.load does that.)"""
         iteration = super().load(loaded_dict, load_cfg, strict)
         self._graph = None  # the optimizer's state tensors were replaced: record again on the next update
-        self.lr_tensor.fill_(float(self.optimizer.param_groups[0]["lr"]))
+        for group, lr in zip(self.optimizer.param_groups, self._group_lrs()):
+            lr.fill_(float(group["lr"]))
+            group["lr"] = lr
         self.learning_rate = float(self.lr_tensor)
-        for group in self.optimizer.param_groups:
-            group["lr"] = self.lr_tensor
         return iteration

@@ -91,12 +91,18 @@ class SpikingNetwork(nn.Module):
 
     def hidden_spikes(self, x: torch.Tensor) -> torch.Tensor:
         """LIF spikes [T, B, N1] in {0, 1} for inputs x [B, N0]."""
-        if self.encoder is not None:
-            current = self.fc_in(self.encoder(x))  # [T, B, N1], one matmul for all steps
-        else:
-            current = self.fc_in(x).unsqueeze(0)  # [1, B, N1]: W x computed once, reused every step
-        spikes, _ = self.lif(current)
+        spikes, _ = self.lif(self._input_current(x))
         return spikes
+
+    def hidden_trace(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """LIF spikes and pre-reset membranes [T, B, N1] of one decision, for diagnostics and plots."""
+        return self.lif(self._input_current(x), record=True)
+
+    def _input_current(self, x: torch.Tensor) -> torch.Tensor:
+        """The LIF layer's input current: [T, B, N1] from LCC spikes, [1, B, N1] (reused each step) if direct."""
+        if self.encoder is not None:
+            return self.fc_in(self.encoder(x))  # one matmul for all steps
+        return self.fc_in(x).unsqueeze(0)  # W x computed once
 
     def readout_membranes(self, spikes: torch.Tensor) -> torch.Tensor:
         """N-LIF membrane trace [T, B, N2] driven by W_out s[t] + b_out."""

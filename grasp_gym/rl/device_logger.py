@@ -12,6 +12,8 @@ import git
 import torch
 from rsl_rl.utils.logger import Logger
 
+from grasp_gym.rl.diagnostics_log import console_block, read_record, write_scalars
+
 
 class DeviceEpisodeLogger(Logger):
     """Same logs as Logger; the rewbuffer/lenbuffer deques are refreshed from device rings at log time."""
@@ -26,6 +28,9 @@ class DeviceEpisodeLogger(Logger):
         # rsl-rl stores the git state of its own install, which a pip install is not: keep only real checkouts
         new.git_status_repos = [p for p in logger.git_status_repos if _in_git_checkout(p)]
         new._init_rings()
+        new.diagnostics_source = None  # the algorithm whose take_diagnostics() is read at log time (the runner's)
+        new.diagnostics_history = []  # every measured record, also without a writer (speedrun.py keeps them)
+        new.last_episode_log = None  # the env's last non-empty extras["episode"], device tensors
         return new
 
     def add_git_repo(self, path: str) -> None:
@@ -44,6 +49,8 @@ class DeviceEpisodeLogger(Logger):
 
     def process_env_step(self, rewards, dones, extras, intrinsic_rewards=None) -> None:
         """Like Logger.process_env_step, without a host sync (with RND: rsl-rl's own)."""
+        if extras.get("episode"):
+            self.last_episode_log = extras["episode"]
         if self.rnd:
             super().process_env_step(rewards, dones, extras, intrinsic_rewards)
             return
@@ -83,6 +90,19 @@ class DeviceEpisodeLogger(Logger):
         if self.writer is not None and not self.rnd:
             self.sync_buffers()
         super().log(it, *args, **kwargs)
+        self._log_diagnostics(it)
+
+    def _log_diagnostics(self, it: int) -> None:
+        """Read the algorithm's diagnostics of this iteration, if it measured any: history, scalars, console."""
+        take = getattr(self.diagnostics_source, "take_diagnostics", None)
+        diagnostics = take() if take is not None else None
+        if not diagnostics:
+            return
+        record = read_record(it, diagnostics, self.last_episode_log)
+        self.diagnostics_history.append(record)
+        if self.writer is not None:
+            write_scalars(self.writer, record)
+            print(console_block(record))
 
 
 def _in_git_checkout(path: str) -> bool:

@@ -30,6 +30,7 @@ class GraspGymRunner(OnPolicyRunner):
         """rsl-rl's runner; its logger swapped for the sync-free DeviceEpisodeLogger."""
         super().__init__(env, train_cfg, log_dir=log_dir, device=device)
         self.logger = DeviceEpisodeLogger.from_logger(self.logger)
+        self.logger.diagnostics_source = self.alg  # GraphedPPO's take_diagnostics(); other algorithms have none
         self.saved_on_interrupt: str | None = None  # the checkpoint a Ctrl-C left (save_last_completed)
 
     def add_git_repo_to_log(self, path: str) -> None:

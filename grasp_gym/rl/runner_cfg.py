@@ -23,7 +23,8 @@ RUNNER_KEYS = (
     "max_iterations",
 )
 
-GRAPHED_PPO_KEYS = ("cuda_graph", "cuda_graph_act")  # GraphedPPO arguments that rsl-rl's PPO does not take
+# GraphedPPO arguments that rsl-rl's PPO does not take
+GRAPHED_PPO_KEYS = ("cuda_graph", "cuda_graph_act", "critic_learning_rate", "diagnostics_interval")
 
 
 def train_cfg_to_runner_dict(train_cfg) -> dict:
@@ -45,8 +46,8 @@ def train_cfg_to_runner_dict(train_cfg) -> dict:
 
 
 def _drop_graphed_ppo_keys_unless_graphed(algorithm: dict) -> None:
-    """`cuda_graph` and `cuda_graph_act` are GraphedPPO arguments: left out when class_name names another class
-    (e.g. rsl-rl's "PPO")."""
+    """GraphedPPO's own arguments (GRAPHED_PPO_KEYS) are left out when class_name names another class (e.g. rsl-rl's
+    "PPO")."""
     keys = [k for k in GRAPHED_PPO_KEYS if k in algorithm]
     if not keys:
         return

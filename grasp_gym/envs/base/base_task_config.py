@@ -142,6 +142,9 @@ class BaseTaskCfgPPO(BaseConfig):
         class_name = "grasp_gym.algorithms.graphed_ppo:GraphedPPO"
         cuda_graph = True  # GraphedPPO only: False launches the same step eagerly
         cuda_graph_act = False  # GraphedPPO only: the rollout's act replayed as one CUDA graph (act_graph.py)
+        # GraphedPPO only: None = the critic steps at the actor's KL-adapted rate (rsl-rl); a number = its own fixed one
+        critic_learning_rate = None
+        diagnostics_interval = 5  # GraphedPPO only: updates between training diagnostics (docs/diagnostics.md); 0 = off
         value_loss_coef = 1.0
         # tuned: rsl-rl's default True clips each value update to +-clip_param (0.2) in absolute units, against
         # values of order 300 here; with it off 9 of 10 seeds over the four configs grasp in >= 90 % of episodes,

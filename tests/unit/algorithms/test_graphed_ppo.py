@@ -9,8 +9,8 @@ import copy
 
 import pytest
 import torch
+from ppo_pair import NUM_ACTIONS, NUM_ENVS, STEPS, ppo_pair, rollout_obs
 from rsl_rl.algorithms import PPO
-from rsl_rl.models import MLPModel
 from rsl_rl.modules.distribution import BetaDistribution, GaussianDistribution
 from rsl_rl.storage import RolloutStorage
 from tensordict import TensorDict
@@ -18,54 +18,6 @@ from tensordict import TensorDict
 from grasp_gym.algorithms.act_graph import sample
 from grasp_gym.algorithms.graphed_ppo import GraphedPPO
 from grasp_gym.modules.spiking import SpikingModel
-
-NUM_ENVS, STEPS, NUM_ACTIONS = 32, 6, 7
-
-
-def _obs(gen: torch.Generator) -> TensorDict:
-    return TensorDict(
-        {"policy": torch.randn(NUM_ENVS, 18, generator=gen), "critic": torch.randn(NUM_ENVS, 30, generator=gen)},
-        batch_size=[NUM_ENVS],
-    )
-
-
-def _pair(model: str = "snn", prepare: bool = False, **alg_cfg):
-    """(rsl-rl PPO, GraphedPPO) with identical models (spiking or rsl-rl's MLP) and identical stored rollouts;
-    prepare=True calls GraphedPPO.prepare_update before the rollout, as speedrun.py does."""
-    torch.manual_seed(0)
-    gen = torch.Generator().manual_seed(1)
-    obs = _obs(gen)
-    groups = {"actor": ["policy"], "critic": ["critic"]}
-    cls, kwargs = (SpikingModel, {}) if model == "snn" else (MLPModel, {"hidden_dims": [32], "activation": "elu"})
-    actor = cls(
-        obs,
-        groups,
-        "actor",
-        NUM_ACTIONS,
-        obs_normalization=True,
-        distribution_cfg={"class_name": "GaussianDistribution", "init_std": 0.5},
-        **kwargs,
-    )
-    critic = cls(obs, groups, "critic", 1, obs_normalization=True, **kwargs)
-    algs = []
-    for cls in (PPO, GraphedPPO):
-        storage = RolloutStorage("rl", NUM_ENVS, STEPS, obs, [NUM_ACTIONS], "cpu")
-        algs.append(cls(copy.deepcopy(actor), copy.deepcopy(critic), storage, device="cpu", **alg_cfg))
-    reference, graphed = algs
-    if prepare:
-        graphed.prepare_update()
-    for _ in range(STEPS):  # the rollout: the reference acts, both store the same transition
-        step_obs = _obs(gen)
-        reference.act(step_obs)
-        graphed.transition = copy.copy(reference.transition)
-        rewards, dones = torch.randn(NUM_ENVS, generator=gen), torch.rand(NUM_ENVS, generator=gen) < 0.1
-        for alg in algs:
-            alg.process_env_step(step_obs, rewards, dones, {"time_outs": torch.zeros(NUM_ENVS)})
-            alg.transition = RolloutStorage.Transition()
-    last = _obs(gen)
-    for alg in algs:
-        alg.compute_returns(last)
-    return reference, graphed
 
 
 def _update_both(reference, graphed):
@@ -78,7 +30,7 @@ def _update_both(reference, graphed):
 
 @pytest.mark.parametrize("model,desired_kl", [("snn", 0.01), ("snn", 1e-7), ("ann", 0.01)])
 def test_update_matches_rsl_rl(model, desired_kl):
-    reference, graphed = _pair(model, num_learning_epochs=2, num_mini_batches=2, desired_kl=desired_kl)
+    reference, graphed = ppo_pair(model, num_learning_epochs=2, num_mini_batches=2, desired_kl=desired_kl)
     ref_losses, losses = _update_both(reference, graphed)
     assert losses.keys() == ref_losses.keys() == {"value", "surrogate", "entropy"}
     for key in losses:
@@ -94,15 +46,15 @@ def test_update_matches_rsl_rl(model, desired_kl):
             torch.testing.assert_close(state[name][key], value, rtol=1e-4, atol=1e-6)
     changed = any(
         not torch.equal(a, b)
-        for a, b in zip(ref_state["actor_state_dict"].values(), _pair(model)[0].save()["actor_state_dict"].values())
+        for a, b in zip(ref_state["actor_state_dict"].values(), ppo_pair(model)[0].save()["actor_state_dict"].values())
     )
     assert changed  # the update moved the parameters (the comparison above is not between untouched copies)
     assert graphed.storage.step == 0  # storage cleared, as rsl-rl does
 
 
 def test_prepare_update_runs_the_step_ahead_and_changes_nothing_training_computes():
-    _, plain = _pair(num_learning_epochs=2, num_mini_batches=2)
-    _, prepared = _pair(prepare=True, num_learning_epochs=2, num_mini_batches=2)
+    _, plain = ppo_pair(num_learning_epochs=2, num_mini_batches=2)
+    _, prepared = ppo_pair(prepare=True, num_learning_epochs=2, num_mini_batches=2)
     # the warm-up ran before the rollout: the buffers hold a mini-batch (32 envs x 6 steps / 2) and Adam has its
     # (zeroed) state, which only a step creates
     assert prepared._static["actions"].shape == (96, NUM_ACTIONS)
@@ -127,7 +79,7 @@ def test_value_clip_flag_matches_rsl_rl_both_ways():
     # fixed step moves the values by more than the 0.2 clip within the update, so the branches really differ there
     value_losses = {}
     for clipped in (True, False):
-        reference, graphed = _pair(
+        reference, graphed = ppo_pair(
             num_learning_epochs=3,
             num_mini_batches=2,
             learning_rate=0.05,
@@ -143,7 +95,7 @@ def test_value_clip_flag_matches_rsl_rl_both_ways():
 
 def test_features_outside_the_step_run_rsl_rl_update():
     # per-mini-batch advantage normalization is not in the graphed step: rsl-rl's own update runs, same result
-    reference, graphed = _pair(num_learning_epochs=2, num_mini_batches=2, normalize_advantage_per_mini_batch=True)
+    reference, graphed = ppo_pair(num_learning_epochs=2, num_mini_batches=2, normalize_advantage_per_mini_batch=True)
     ref_losses, losses = _update_both(reference, graphed)
     assert losses == pytest.approx(ref_losses, rel=1e-5)
     assert graphed.learning_rate == pytest.approx(reference.learning_rate, rel=1e-6)
@@ -152,11 +104,11 @@ def test_features_outside_the_step_run_rsl_rl_update():
 
 
 def test_checkpoint_round_trip_with_plain_ppo():
-    reference, graphed = _pair(num_learning_epochs=1, num_mini_batches=2)
+    reference, graphed = ppo_pair(num_learning_epochs=1, num_mini_batches=2)
     _update_both(reference, graphed)
     saved = graphed.save()
     assert all(isinstance(g["lr"], float) for g in saved["optimizer_state_dict"]["param_groups"])
-    plain, fresh = _pair(num_learning_epochs=1, num_mini_batches=2)
+    plain, fresh = ppo_pair(num_learning_epochs=1, num_mini_batches=2)
     plain.load(copy.deepcopy(saved), None, strict=True)  # rsl-rl's PPO reads a GraphedPPO checkpoint
     assert plain.learning_rate == pytest.approx(graphed.learning_rate)
     fresh.load(reference.save(), None, strict=True)  # and GraphedPPO a plain one: its lr stays a tensor
@@ -166,12 +118,12 @@ def test_checkpoint_round_trip_with_plain_ppo():
 
 def test_other_optimizers_are_refused():
     with pytest.raises(ValueError, match="optimizer must be 'adam'"):
-        _pair(optimizer="sgd")
+        ppo_pair(optimizer="sgd")
 
 
 def _models():
     torch.manual_seed(0)
-    obs = _obs(torch.Generator().manual_seed(1))
+    obs = rollout_obs(torch.Generator().manual_seed(1))
     groups = {"actor": ["policy"], "critic": ["critic"]}
     dist = {"class_name": "GaussianDistribution", "init_std": 0.5}
     actor = SpikingModel(obs, groups, "actor", NUM_ACTIONS, obs_normalization=True, distribution_cfg=dist)
@@ -186,12 +138,12 @@ def test_act_from_static_buffers_stores_what_rsl_rl_act_stores():
         algs.append(cls(copy.deepcopy(actor), copy.deepcopy(critic), storage, device="cpu", **kwargs))
     reference, graphed = algs
     gen = torch.Generator().manual_seed(2)
-    graphed.prepare_act(_obs(gen))  # speedrun's warm-up: on the CPU one act, nothing to record, nothing stored
+    graphed.prepare_act(rollout_obs(gen))  # speedrun's warm-up: on the CPU one act, nothing to record, nothing stored
     assert (graphed._act_graph.calls, graphed._act_graph.graph, graphed.storage.step) == (1, None, 0)
     graphed._act_graph.calls = 0
     returned = []
     for step in range(STEPS):
-        step_obs = _obs(gen)
+        step_obs = rollout_obs(gen)
         rewards, dones = torch.randn(NUM_ENVS, generator=gen), torch.rand(NUM_ENVS, generator=gen) < 0.1
         time_outs = (torch.rand(NUM_ENVS, generator=gen) < 0.2).float()  # bootstrapping reads the stored values
         for alg in algs:
@@ -213,7 +165,7 @@ def test_act_from_static_buffers_stores_what_rsl_rl_act_stores():
     with torch.inference_mode():  # other observation groups than the recorded ones: one-line error
         with pytest.raises(ValueError, match="the recorded act reads"):
             graphed.act(TensorDict({"policy": torch.zeros(NUM_ENVS, 18)}, batch_size=[NUM_ENVS]))
-    graphed.act(_obs(gen))  # outside the rollout's inference mode: rsl-rl's own act, not the buffers
+    graphed.act(rollout_obs(gen))  # outside the rollout's inference mode: rsl-rl's own act, not the buffers
     assert graphed._act_graph.calls == STEPS
 
 
@@ -221,7 +173,7 @@ def test_act_from_static_buffers_stores_what_rsl_rl_act_stores():
 def test_the_graphs_keep_reading_the_normalizer_std_after_an_update(fallback):
     # EmpiricalNormalization.update assigns a new _std tensor; a recorded graph reads the old one, so it is copied
     # back into that one, in GraphedPPO's update and in rsl-rl's (the fallback)
-    _, graphed = _pair(num_learning_epochs=1, num_mini_batches=2, normalize_advantage_per_mini_batch=fallback)
+    _, graphed = ppo_pair(num_learning_epochs=1, num_mini_batches=2, normalize_advantage_per_mini_batch=fallback)
     recorded = [(m, m._std) for m, _ in graphed._normalizer_std]
     assert len(recorded) == 2  # the actor's and the critic's
     before = [std.clone() for _, std in recorded]
