@@ -46,9 +46,14 @@ class SpikingModel(MLPModel):
         encoder_high: float | list[float] = 3.0,
         input_gain: float = 2.0,
         compile: bool | str = "auto",
+        value_normalization: bool = False,
         activation: str | None = None,
     ) -> None:
-        """Build normalizer, distribution and SNN; `activation` is accepted for config compatibility and ignored."""
+        """Build normalizer, distribution and SNN; `activation` is accepted for config compatibility and ignored.
+
+        value_normalization (critics only): the network outputs the value in units of the running mean and std of
+        the returns (GraphedPPO updates them before each update), so a readout of O(1) spikes x weights reaches
+        returns of order 100 from the first update instead of after hundreds of Adam steps (docs/spiking.md)."""
         # MLPModel.__init__ would build an unused MLP, so set up its attributes here instead
         nn.Module.__init__(self)
         if len(hidden_dims) != 1:
@@ -65,6 +70,9 @@ class SpikingModel(MLPModel):
         else:
             self.distribution = None
             net_output_dim = output_dim
+        if value_normalization and distribution_cfg is not None:
+            raise ValueError("value_normalization is for a critic: the actor's output is a distribution.")
+        self.value_normalizer = EmpiricalNormalization(net_output_dim) if value_normalization else None
         # Named `mlp` because rsl-rl's MLPModel.forward and init_mlp_weights address the network by that name
         self.mlp = SpikingNetwork(
             self._get_latent_dim(),
@@ -92,6 +100,16 @@ class SpikingModel(MLPModel):
             # The hook sets output biases as if they were the output; divide by the N-LIF gain so they still are
             with torch.no_grad():
                 self.mlp.fc_out.bias /= self.mlp.readout_gain()
+
+    def forward(self, obs: TensorDict, *args, **kwargs) -> torch.Tensor:
+        """MLPModel's forward; with value normalization the network's output is mapped back to return units."""
+        out = super().forward(obs, *args, **kwargs)
+        return out if self.value_normalizer is None else self.value_normalizer.inverse(out)
+
+    def update_value_normalization(self, returns: torch.Tensor) -> None:
+        """Fold a batch of returns [N, 1] into the running statistics the value is expressed in (no-op if off)."""
+        if self.value_normalizer is not None:
+            self.value_normalizer.update(returns)
 
     @property
     def snn(self) -> SpikingNetwork:
@@ -121,6 +139,8 @@ class _JitSpikingModel(nn.Module):
             self.deterministic_output = model.distribution.as_deterministic_output_module()
         else:
             self.deterministic_output = nn.Identity()
+        if model.value_normalizer is not None:
+            self.deterministic_output = _ReturnUnits(model.value_normalizer)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         """Deterministic action (or value) for observations x [B, obs_dim]."""
@@ -130,6 +150,19 @@ class _JitSpikingModel(nn.Module):
     def reset(self) -> None:
         """No state between decisions: membranes restart from 0 at every call."""
         pass
+
+
+class _ReturnUnits(nn.Module):
+    """A value-normalized critic's output in return units: y * (std + eps) + mean (EmpiricalNormalization.inverse,
+    which TorchScript cannot call)."""
+
+    def __init__(self, normalizer: EmpiricalNormalization) -> None:
+        super().__init__()
+        self.register_buffer("scale", (normalizer._std + normalizer.eps).detach().clone())
+        self.register_buffer("shift", normalizer._mean.detach().clone())
+
+    def forward(self, y: torch.Tensor) -> torch.Tensor:
+        return y * self.scale + self.shift
 
 
 class _OnnxSpikingModel(_JitSpikingModel):

@@ -134,6 +134,7 @@ class FrankaGraspCfgPPO(BaseTaskCfgPPO):
         encoder = "direct"  # current injection; "lcc" = the paper's latency spike code (docs/spiking.md)
         encoder_low = -3.0  # LCC's min-max bounds in normalized units; one spike in T steps = T - 1 bins between them
         encoder_high = 3.0
+        value_normalization = False  # the readout in units of the returns' running mean and std (docs/spiking.md)
 
     class runner(BaseTaskCfgPPO.runner):
         experiment_name = "franka_grasp_snn"

@@ -265,3 +265,27 @@ def test_as_onnx_takes_the_call_of_either_rsl_rl_release(call):
     (dummy,) = exportable.get_dummy_inputs()
     with torch.no_grad():
         assert torch.allclose(exportable(dummy), model(TensorDict({"policy": dummy}, batch_size=[1])), atol=1e-6)
+
+
+def test_value_normalized_critic_outputs_returns_units_and_exports_them():
+    torch.manual_seed(0)
+    obs = TensorDict({"critic": torch.randn(64, 5)}, batch_size=[64])
+    critic = SpikingModel(obs, {"critic": ["critic"]}, "critic", 1, hidden_dims=[16], value_normalization=True)
+    raw = critic.mlp(critic.get_latent(obs)).detach()
+    assert torch.equal(critic(obs).detach(), raw * (1.0 + 0.01))  # fresh statistics: mean 0, std 1 (+ eps 0.01)
+    returns = torch.tensor([[100.0], [200.0], [300.0], [400.0]])
+    critic.update_value_normalization(returns)
+    # one batch into fresh statistics: its own mean 250 and (population) std sqrt(12500) = 111.8
+    std = 12500.0**0.5
+    value = critic(obs).detach()
+    torch.testing.assert_close(value, raw * (std + 0.01) + 250.0)
+    torch.testing.assert_close(critic.as_jit()(obs["critic"]).detach(), value)
+    with pytest.raises(ValueError, match="for a critic"):
+        SpikingModel(
+            obs,
+            {"critic": ["critic"]},
+            "critic",
+            1,
+            value_normalization=True,
+            distribution_cfg={"class_name": "GaussianDistribution"},
+        )
