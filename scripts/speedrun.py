@@ -44,6 +44,13 @@ SPEEDRUN_FLAGS = [
         "action": "store_true",
         "help": "also keep the policy of the best evaluation (<result name>_best.pt beside the final one)",
     },
+    {
+        "name": "--weights_seed",
+        "type": int,
+        "default": None,
+        "help": "CUDA only: draw the networks' initial weights (the CPU generator) from this seed, while env resets, "
+        "action noise and mini-batch order (the CUDA generator) keep --seed's: which of the two carries an outcome",
+    },
     {"name": "--out", "default": None, "help": "folder of the result JSON (default <log root>/speedrun)"},
     {"name": "--force", "action": "store_true", "help": "replace a result of the same day, card, task and seed"},
     {"name": "--summarize", "nargs": "+", "default": None, "metavar": "JSON", "help": "print the table of results"},
@@ -78,7 +85,9 @@ def speedrun(args) -> dict:
     env_cfg, train_cfg = cli.configs_for(args)
     slug = "-".join(card.lower().replace("nvidia", " ").split())
     out_dir = args.out or os.path.join(log_root(), "speedrun")
-    path = os.path.join(out_dir, f"{datetime.date.today().isoformat()}_{slug}_{args.task}_seed{train_cfg.seed}.json")
+    weights = "" if args.weights_seed is None else f"_weights{args.weights_seed}"
+    name = f"{datetime.date.today().isoformat()}_{slug}_{args.task}_seed{train_cfg.seed}{weights}.json"
+    path = os.path.join(out_dir, name)
     # the policy stays under the log root even when --out is a tracked folder (benchmarks/): no .pt is published
     checkpoint = os.path.join(log_root(), "speedrun", os.path.basename(path)[: -len(".json")] + ".pt")
     refuse_existing([path], args.force)
@@ -92,6 +101,12 @@ def speedrun(args) -> dict:
     clock.lap("configs")
     env = task_registry.make_env(args.task, env_cfg, args.sim_device)
     clock.lap("env_build")
+    if args.weights_seed is not None:
+        if not str(args.rl_device).startswith("cuda"):
+            raise ValueError(
+                "--weights_seed needs CUDA: on the CPU one generator draws the weights and the env's noise"
+            )
+        torch.default_generator.manual_seed(args.weights_seed)  # the models are built on the CPU, then moved
     runner = task_registry.make_runner(env, train_cfg, None, args.rl_device)
     clock.lap("runner_build")
     warm_up_env(env)
@@ -129,6 +144,7 @@ def speedrun(args) -> dict:
     result = {
         "task": args.task,
         "seed": train_cfg.seed,
+        "weights_seed": args.weights_seed,
         "card": card,
         "device": args.sim_device,
         "metric": metric,
@@ -140,6 +156,8 @@ def speedrun(args) -> dict:
         **run,
         "final": final,
         "torch": torch.__version__,
+        # the training diagnostics every diagnostics_interval iterations (docs/diagnostics.md)
+        "diagnostics": runner.logger.diagnostics_history,
     }
     os.makedirs(os.path.dirname(checkpoint), exist_ok=True)
     os.makedirs(out_dir, exist_ok=True)
