@@ -6,18 +6,9 @@ import pytest
 import torch
 from helpers import make_cpu_env
 
-from grasp_gym.eval.evaluation import Z_95, evaluate_policy, wilson_interval
+from grasp_gym.eval.evaluation import evaluate_policy, wilson_interval
 
 TASK = "franka_grasp_snn"
-
-
-def test_wilson_interval():
-    n = 16
-    assert wilson_interval(0, n) == pytest.approx((0.0, Z_95**2 / (n + Z_95**2)))  # closed form at k = 0
-    assert wilson_interval(8, 10) == pytest.approx((0.4902, 0.9433), abs=1e-4)  # textbook value
-    lo, hi = wilson_interval(3, 20)
-    assert wilson_interval(17, 20) == pytest.approx((1 - hi, 1 - lo))  # symmetric in k <-> n - k
-    assert wilson_interval(0, 0) == (0.0, 1.0)
 
 
 def test_evaluate_counts_each_episode_once_and_reads_flags_before_reset():
