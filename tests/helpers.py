@@ -228,3 +228,40 @@ def nir_actions(graph, inputs) -> tuple[np.ndarray, dict]:
     out = traces["output"]
     actions = out.mean(0) if meta["readout"] == "mean" and not meta["readout_in_graph"] else out[-1]
     return actions, traces
+
+
+# ------------------------------------------------------------------------------ speedrun results, for the seed sweep
+def speedrun_result(seed, rates, successes, episodes=1000, chunk=50, s_per_iteration=0.5, **extra):
+    """A speedrun JSON as scripts/speedrun.py writes it (the keys the sweep reads): an evaluation after every chunk
+    of iterations with the grasp rates given, the first point at or above each threshold, and a final evaluation of
+    `successes` of `episodes`."""
+    points = [
+        {
+            "iteration": (i + 1) * chunk - 1,
+            "env_steps": (i + 1) * chunk * 4096 * 24,
+            "train_s": (i + 1) * chunk * s_per_iteration,
+            "process_s": 60.0 + (i + 1) * chunk * s_per_iteration,
+            "grasp_rate": rate,
+            "lift_rate": rate / 2,
+        }
+        for i, rate in enumerate(rates)
+    ]
+    time_to = {}
+    for key, threshold in (("50", 0.5), ("90", 0.9), ("95", 0.95)):
+        hit = next((p for p in points if p["grasp_rate"] >= threshold), None)
+        time_to[key] = None if hit is None else {k: hit[k] for k in ("iteration", "env_steps", "train_s", "process_s")}
+    return {
+        "task": "franka_grasp_snn",
+        "seed": seed,
+        "card": "NVIDIA H200",
+        "device": "cuda:0",
+        "metric": "grasp_rate",
+        "num_envs": 4096,
+        "overrides": [],
+        "points": points,
+        "time_to": time_to,
+        "train_s": points[-1]["train_s"],
+        "iterations": len(rates) * chunk,
+        "final": {"episodes": episodes, "grasp_successes": successes, "grasp_rate": successes / episodes},
+        **extra,
+    }
