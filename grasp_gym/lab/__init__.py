@@ -1,1 +1,1 @@
-"""Lab tools: benchmarks, energy measurement, experiment runs and reports, run logs (the core never imports these)."""
+"""Lab tools: benchmarks, energy measurement, experiment runs and pages, seed sweeps, run logs (never in the core)."""
