@@ -12,6 +12,10 @@ from grasp_gym.eval.wilson import wilson_interval
 
 __all__ = ["wilson_interval", "iqm", "stratified_bootstrap_iqm_ci", "aggregate"]
 
+# resamples of the published interval: rliable's default for interval estimates. With 2000, the lower bound of ten
+# seeds with two at 0 % moved by 4 points between bootstrap seeds; 50 000 resamples of ten runs take milliseconds
+AGGREGATE_REPS = 50_000
+
 
 def _trimmed_rows(rows: np.ndarray) -> np.ndarray:
     """The IQM of each row of a 2-D array (all rows have the same length, so the same count is cut)."""
@@ -78,9 +82,9 @@ def _median_or_never(iterations: list) -> float | None:
 
 def aggregate(runs: list, threshold: float = 0.9) -> dict:
     """The sweep's summary of its runs' final_success (fractions): how many runs reached threshold, the worst run,
-    the IQM and its 95 % stratified-bootstrap interval (one task: the bootstrap over seeds); and, where the runs
-    carry "iterations_to", the median over runs of the iteration that first reached threshold (None when at least
-    half never did)."""
+    the IQM and its 95 % stratified-bootstrap interval (one task: the bootstrap over seeds; AGGREGATE_REPS
+    resamples, seed 0); and, where the runs carry "iterations_to", the median over runs of the iteration that first
+    reached threshold (None when at least half never did)."""
     if not runs:
         raise ValueError("aggregate needs at least one run")
     finals = np.array([run["final_success"] for run in runs], dtype=float)
@@ -92,7 +96,7 @@ def aggregate(runs: list, threshold: float = 0.9) -> dict:
         f"seeds_at_{key}": int(np.sum(finals >= threshold)),
         "min": float(finals.min()),
         "iqm": iqm(finals),
-        "iqm_ci95": list(stratified_bootstrap_iqm_ci(finals)),
+        "iqm_ci95": list(stratified_bootstrap_iqm_ci(finals, reps=AGGREGATE_REPS)),
     }
     if all(key in run.get("iterations_to", {}) for run in runs):
         out[f"median_iteration_to_{key}"] = _median_or_never([run["iterations_to"][key] for run in runs])

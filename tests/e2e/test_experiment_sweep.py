@@ -50,7 +50,7 @@ def test_sweep_report_writes_the_seeds_json_and_figure_and_replaces_them_only_wi
     agg = doc["aggregate"]
     assert agg["seeds_at_0.9"] == 0 and agg["min"] == 0.0 and agg["runs"] == 3
     assert agg["iqm"] == pytest.approx((0.0 + 0.865 + 0.863) / 3)
-    assert agg["iqm_ci95"] == pytest.approx(list(stratified_bootstrap_iqm_ci([0.0, 0.865, 0.863])))
+    assert agg["iqm_ci95"] == pytest.approx(list(stratified_bootstrap_iqm_ci([0.0, 0.865, 0.863], reps=50_000)))
     assert (out / "seeds_franka_grasp_snn.png").read_bytes()[:8] == PNG
     assert "0 of 3 seeds ≥ 90 %, min 0.0 %, IQM 57.6 %" in p.stdout
     before = (out / "seeds_franka_grasp_snn.json").read_text()

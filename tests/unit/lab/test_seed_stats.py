@@ -89,7 +89,7 @@ def test_aggregate_by_hand():
     assert out["runs"] == 5 and out["seeds_at_0.9"] == 3  # 0.9 itself counts
     assert out["min"] == 0.0
     assert out["iqm"] == pytest.approx((0.5 + 0.9 + 0.95) / 3)  # sorted 0, .5, .9, .95, 1: one cut at each end
-    assert out["iqm_ci95"] == list(stratified_bootstrap_iqm_ci([r["final_success"] for r in runs]))
+    assert out["iqm_ci95"] == list(stratified_bootstrap_iqm_ci([r["final_success"] for r in runs], reps=50_000))
     assert out["median_iteration_to_0.9"] == 99.0  # 49, 49, 99, never, never
     assert aggregate(runs[:4])["median_iteration_to_0.9"] is None  # 49, 99, never, never: the middle two
     assert aggregate(runs[1:3])["median_iteration_to_0.9"] == 74.0  # the mean of the two
