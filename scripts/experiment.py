@@ -1,4 +1,4 @@
-"""The paper's 2x2 comparison (SNN/ANN x CRL/vanilla): train, evaluate, collect logs, draw the experiment's page.
+"""The paper's 2x2 comparison (SNN/ANN x CRL/vanilla) and the seed sweep: train, evaluate, draw the result.
 
 python scripts/experiment.py run --seeds 1 2 --max_iterations 300 [--parallel 4] [--out DIR] [--force]
 python scripts/experiment.py report --runs DIR --out PAGE   # the page (README, figures, summary) of DIR's runs
