@@ -1,38 +1,42 @@
-"""The paper's 2x2 comparison (SNN/ANN x CRL/vanilla): train, evaluate, collect logs, draw the experiment's page.
+"""The paper's 2x2 comparison (SNN/ANN x CRL/vanilla) and the seed sweep: train, evaluate, draw the result.
 
 python scripts/experiment.py run --seeds 1 2 --max_iterations 300 [--parallel 4] [--out DIR] [--force]
 python scripts/experiment.py report --runs DIR --out PAGE   # the page (README, figures, summary) of DIR's runs
+python scripts/experiment.py sweep --task franka_grasp_snn --seeds 1 2 3 4 5 --parallel 5 [--max_iterations 300]
+python scripts/experiment.py sweep-report --speedruns A.json B.json ... [--out DIR]   # of speedruns made elsewhere
 
 A run writes its runs (configs, TensorBoard CSVs, checkpoints) and its page under
 $GRASP_GYM_LOG_DIR/experiments/<date>_<time>/ (default: the repo's logs/), or into --out; runs already in that folder
 are replaced only with --force. To publish, draw the page into results/<date>_<card>_<what>/ with report: it keeps
 the README, the figures and summary.csv/json, and no raw runs.
+
+sweep trains one task on every seed with scripts/speedrun.py (--keep_training: the whole budget), --parallel at once
+on the device, and writes DIR/seeds_<task>.json (each seed's final success, Wilson interval, times to 50/90/95 %,
+early warning; seeds >= 90 %, min, IQM with its stratified-bootstrap interval) and DIR/seeds_<task>.png (every
+seed's curve); DIR defaults to <log root>/results/<date>_<card>_seeds (docs/experiments.md).
 """
 
-import argparse
-import glob
-import json
 import os
-import shutil
-import signal
 import subprocess
 import sys
-import tempfile
 import time
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
+from grasp_gym.cli import OneLineParser, positive_int
+from grasp_gym.lab.comparison_runs import collect, evaluate_all, measure_energy, train_all, warm_up
+from grasp_gym.lab.provenance import git_commit
 from grasp_gym.lab.report import write_report
-from grasp_gym.lab.run_logs import scalar_rows, write_csv
-from grasp_gym.paths import log_root
-from grasp_gym.rl.checkpoints import model_iterations
+from grasp_gym.lab.seed_report import default_out, load_speedruns, markdown_table, sweep_outputs, write_sweep
+from grasp_gym.lab.seed_sweep import speedrun_results, sweep_speedruns
+from grasp_gym.paths import log_root, refuse_existing
 
 TASKS = ["franka_grasp_snn", "franka_grasp_ann", "franka_grasp_snn_vanilla", "franka_grasp_ann_vanilla"]
-SCRIPTS = os.path.join(GRASP_GYM_ROOT_DIR, "scripts")
+SPEEDRUN = os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "speedrun.py")
 
 
 def parse_args(argv=None):
     """Command-line flags."""
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = OneLineParser(description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="mode", required=True)
     run = sub.add_parser("run", help="train + evaluate every task x seed, then report")
     run.add_argument("--tasks", nargs="+", default=TASKS)
@@ -48,7 +52,32 @@ def parse_args(argv=None):
     report = sub.add_parser("report", help="draw the page (README, figures, summary) of an experiment's runs")
     report.add_argument("--runs", default=None, help="the experiment folder holding runs/ (default: --out)")
     report.add_argument("--out", required=True, help="the folder of the page (e.g. results/<date>_<card>_<what>)")
+    sweep = sub.add_parser("sweep", help="speedrun.py on every seed of one task: the seeds JSON and figure")
+    sweep.add_argument("--task", default="franka_grasp_snn")
+    sweep.add_argument("--seeds", nargs="+", type=int, required=True, help="chosen before, not after the runs")
+    sweep.add_argument("--parallel", type=int, default=1, help="runs at once on the device")
+    sweep.add_argument("--max_iterations", type=int, default=300, help="every run trains this many iterations")
+    sweep.add_argument("--chunk", type=int, default=50, help="training iterations between evaluations")
+    sweep.add_argument("--max_train_s", type=float, default=None, help="also end each run after this much training")
+    sweep.add_argument("--num_envs", type=positive_int, default=None)
+    sweep.add_argument("--eval_episodes", type=int, default=1000, help="episodes of every evaluation")
+    sweep.add_argument("--metric", default="grasp", help="the success flag of the result (grasp, lift, reach, ...)")
+    sweep.add_argument("--set", dest="overrides", action="append", default=[], help="passed to speedrun.py")
+    sweep.add_argument("--out", default=None, help="default: <log root>/results/<date>_<card>_seeds")
+    sweep.add_argument("--force", action="store_true", help="replace the seeds JSON, figure and speedruns in --out")
+    again = sub.add_parser("sweep-report", help="the seeds JSON and figure of speedrun JSONs made elsewhere")
+    again.add_argument("--speedruns", nargs="+", required=True, metavar="JSON", help="one per seed, one task")
+    again.add_argument("--out", default=None, help="default: <log root>/results/<date>_<card>_seeds")
+    again.add_argument("--force", action="store_true", help="replace the seeds JSON and figure in --out")
     args = p.parse_args(argv)
+    if args.mode == "sweep":
+        numbers = (args.parallel, args.max_iterations, args.chunk, args.eval_episodes, args.max_train_s or 1)
+        if min(numbers) <= 0:
+            p.error("--parallel, --max_iterations, --chunk, --eval_episodes and --max_train_s must be positive")
+        if min(args.seeds) < 0 or len(set(args.seeds)) != len(args.seeds):
+            p.error(f"--seeds must be distinct and >= 0 (a sweep names its seeds), got {args.seeds}")
+        if args.task not in _registered_tasks():
+            p.error(f"unknown task {args.task!r}; registered: {', '.join(_registered_tasks())}")
     if args.mode == "run":
         if args.parallel < 1 or args.max_iterations < 1 or args.eval_episodes < 1:
             p.error("--parallel, --max_iterations and --eval_episodes must be positive")
@@ -74,210 +103,65 @@ def _registered_tasks():
     return task_registry.task_names
 
 
-def _experiment_name(task):
-    from grasp_gym.registry import task_registry
-
-    return task_registry.get_cfgs(task)[1].runner.experiment_name
-
-
-def _train_command(args, task, seed, run_name, max_iterations=None):
-    iterations = args.max_iterations if max_iterations is None else max_iterations
+def _speedrun_command(args, seed):
     cmd = [
         sys.executable,
-        os.path.join(SCRIPTS, "train.py"),
-        f"--task={task}",
+        SPEEDRUN,
+        f"--task={args.task}",
         f"--seed={seed}",
-        f"--run_name={run_name}",
-        f"--max_iterations={iterations}",
-        "--headless",
+        f"--max_iterations={args.max_iterations}",
+        f"--chunk={args.chunk}",
+        f"--eval_episodes={args.eval_episodes}",
+        f"--metric={args.metric}",
+        # no time limit unless asked: the iteration budget ends the run (speedrun.py needs a finite number)
+        f"--max_train_s={args.max_train_s or 1e9}",
+        "--keep_training",
+        f"--out={os.path.join(args.out, 'speedrun')}",
     ]
-    if args.num_envs:
-        cmd.append(f"--num_envs={args.num_envs}")
+    cmd += [f"--num_envs={args.num_envs}"] if args.num_envs else []
+    cmd += ["--force"] if args.force else []
     for item in args.overrides:
         cmd += ["--set", item]
     return cmd
 
 
-def _default_sigint() -> None:
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
-
-
-def warm_up(args) -> None:
-    """Train every task for one iteration into a throwaway log folder before the measured runs.
-
-    Warp compiles the scene's kernels on first use (minutes on a fresh GPU machine) and caches them on disk; done
-    here once, that time is not spent inside every run's --max_seconds (on 2026-12-13 it was, and the SNN runs,
-    slower to start, reached fewer iterations than the ANN runs beside them). The first task goes alone (it compiles
-    the shared warp kernels); the others follow args.parallel at once, each compiling its own network (with only the
-    ANN task warmed up, an SNN run's first iteration took 31 s on 2026-12-13, the ANN runs' about 1 s)."""
-    start = time.time()
-    with tempfile.TemporaryDirectory() as tmp:
-        env = {**os.environ, "GRASP_GYM_LOG_DIR": tmp}
-        first, rest = args.tasks[:1], args.tasks[1:]
-        for batch in [first] + [rest[i : i + args.parallel] for i in range(0, len(rest), args.parallel)]:
-            procs = [
-                (
-                    task,
-                    subprocess.Popen(
-                        _train_command(args, task, args.seeds[0], "warmup", max_iterations=1),
-                        env=env,
-                        stdout=subprocess.DEVNULL,
-                        stderr=subprocess.PIPE,
-                        text=True,
-                    ),
-                )
-                for task in batch
-            ]
-            for task, proc in procs:
-                _, err = proc.communicate()
-                if proc.returncode != 0:
-                    for _, other in procs:
-                        other.kill()
-                        other.wait()
-                    tail = err.strip().splitlines()[-1:] or ["(no output)"]
-                    raise RuntimeError(f"warm-up training of {task} exited {proc.returncode}: {tail[0]}")
-    print(f"[experiment] warm-up (kernel compilation, {len(args.tasks)} tasks) took {time.time() - start:.0f} s")
-
-
-def train_all(args, stamp):
-    """Launch the training runs, at most args.parallel at once; Ctrl-C each after max_seconds."""
-    jobs = [(task, seed) for seed in args.seeds for task in args.tasks]
-    running, done = [], []
-    while jobs or running:
-        while jobs and len(running) < args.parallel:
-            task, seed = jobs.pop(0)
-            run_name = f"exp{stamp}_seed{seed}"
-            log = open(os.path.join(args.out, f"train_{task}_seed{seed}.log"), "w")
-            # SIGINT at the default even where this script runs in the background (a shell hands it down ignored):
-            # max_seconds stops a run with it
-            proc = subprocess.Popen(
-                _train_command(args, task, seed, run_name),
-                stdout=log,
-                stderr=subprocess.STDOUT,
-                preexec_fn=_default_sigint,
-            )
-            running.append((proc, task, seed, run_name, time.time(), log))
-            print(f"[experiment] started {task} seed {seed}")
-        for item in list(running):
-            proc, task, seed, run_name, start, log = item
-            if proc.poll() is None and args.max_seconds and time.time() - start > args.max_seconds:
-                proc.send_signal(signal.SIGINT)  # train.py saves a checkpoint on Ctrl-C
-                proc.wait()
-            if proc.poll() is not None:
-                log.close()
-                running.remove(item)
-                done.append((task, seed, run_name, proc.returncode, len(args.tasks) * len(args.seeds)))
-                print(f"[experiment] finished {task} seed {seed} (exit {proc.returncode})")
-        time.sleep(1.0)
-    return done, min(args.parallel, len(args.tasks) * len(args.seeds))
-
-
-def collect(args, task, seed, run_name):
-    """Copy one run's CSV, configs and final checkpoint into <out>/runs/<task>_seed<seed>/.
-
-    Returns (run_dir, out, checkpoint file name)."""
-    matches = sorted(glob.glob(os.path.join(log_root(), _experiment_name(task), f"*_{run_name}")))
-    if not matches:
-        raise FileNotFoundError(f"no run folder for {task} {run_name} under {log_root()}")
-    run_dir = matches[-1]
-    models = model_iterations(run_dir)
-    if not models:
-        raise FileNotFoundError(f"{run_dir} has no checkpoint")
-    out = os.path.join(args.out, "runs", f"{task}_seed{seed}")
-    os.makedirs(out, exist_ok=True)
-    import yaml
-
-    with open(os.path.join(run_dir, "env_cfg.yaml")) as f:
-        num_envs = yaml.safe_load(f)["env"]["num_envs"]
-    with open(os.path.join(run_dir, "train_cfg.yaml")) as f:
-        steps_per_env = yaml.safe_load(f)["runner"]["num_steps_per_env"]
-    write_csv(scalar_rows(run_dir, num_envs, steps_per_env), os.path.join(out, "scalars.csv"))
-    for name in ("env_cfg.yaml", "train_cfg.yaml"):
-        shutil.copy(os.path.join(run_dir, name), out)
-    last = models[max(models)]  # the highest iteration's file name
-    shutil.copy(os.path.join(run_dir, last), os.path.join(out, "model_final.pt"))
-    return run_dir, out, last
-
-
-def evaluate_all(args, collected: dict, concurrent: int) -> dict:
-    """play.py's evaluator on every collected run, args.parallel at once; eval.json + meta.json beside the copies.
-
-    Returns the run folders whose evaluation succeeded, keyed by (task, seed)."""
+def sweep(args) -> int:
+    """Every seed's speedrun, args.parallel at once, then the seeds JSON and figure; 1 if a run failed."""
     import torch
 
-    card = torch.cuda.get_device_name(0) if torch.cuda.is_available() else "cpu"
-    pending, evaluated = list(collected.items()), {}
-    while pending:
-        batch, pending = pending[: args.parallel], pending[args.parallel :]
-        procs = []
-        for (task, seed), (run_dir, out, checkpoint) in batch:
-            play = [
-                sys.executable,
-                os.path.join(SCRIPTS, "play.py"),
-                f"--task={task}",
-                f"--load_run={run_dir}",
-                f"--episodes={args.eval_episodes}",
-                f"--num_envs={min(args.eval_episodes, 1000)}",
-                "--headless",
-                "--no_progress",
-                "--curve",
-            ]  # every checkpoint: success vs env steps of the deterministic policy
-            procs.append((task, seed, run_dir, out, checkpoint, subprocess.Popen(play)))
-        for task, seed, run_dir, out, checkpoint, proc in procs:
-            if proc.wait() != 0:
-                print(f"[experiment] {task} seed {seed}: evaluation exited {proc.returncode}", file=sys.stderr)
-                continue
-            stem = f"{os.path.splitext(checkpoint)[0]}_{args.eval_episodes}ep"  # play.py's file names
-            for source, name in ((f"eval_{stem}.json", "eval.json"), (f"eval_curve_{stem}.json", "eval_curve.json")):
-                shutil.copy(os.path.join(run_dir, source), os.path.join(out, name))
-            meta = {
-                "task": task,
-                "seed": seed,
-                "run_dir": os.path.relpath(run_dir, GRASP_GYM_ROOT_DIR),
-                "card": card,
-                "git_commit": _git_commit(),
-                "checkpoint": checkpoint,
-                "concurrent_runs": concurrent,
-                "max_iterations": args.max_iterations,
-                "overrides": args.overrides,
-            }
-            with open(os.path.join(out, "meta.json"), "w") as f:
-                json.dump(meta, f, indent=1)
-            evaluated[(task, seed)] = run_dir
-    return evaluated
-
-
-def _git_commit() -> str | None:
-    """HEAD of the checkout that ran the experiment (None outside a git checkout)."""
+    args.out = args.out or default_out(torch.cuda.get_device_name(0) if torch.cuda.is_available() else "cpu")
+    folder = os.path.join(args.out, "speedrun")
+    # refused before anything trains: a clash found after the runs would throw their results away
+    refuse_existing([*sweep_outputs(args.out, args.task), *speedrun_results(folder, args.task, args.seeds)], args.force)
+    os.makedirs(folder, exist_ok=True)
     try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=GRASP_GYM_ROOT_DIR, capture_output=True, text=True)
-    except OSError:
-        return None
-    if out.returncode != 0:
-        return None
-    return out.stdout.strip() or None
+        found = sweep_speedruns({s: _speedrun_command(args, s) for s in args.seeds}, folder, args.task, args.parallel)
+    except RuntimeError as err:
+        print(f"error: {err}; no seeds JSON written (sweep-report the finished runs)", file=sys.stderr)
+        return 1
+    concurrent = min(args.parallel, len(args.seeds))
+    return _write_sweep(load_speedruns([found[s] for s in args.seeds]), args.out, args.force, concurrent)
 
 
-def measure_energy(args, run_dirs: dict) -> None:
-    """scripts/energy.py on the SNN+CRL and ANN+CRL runs of the lowest seed that has both -> <out>/energy.md|json."""
-    seeds = sorted(s for (t, s) in run_dirs if t == "franka_grasp_snn" and ("franka_grasp_ann", s) in run_dirs)
-    if not seeds:
-        return
-    snn, ann = run_dirs[("franka_grasp_snn", seeds[0])], run_dirs[("franka_grasp_ann", seeds[0])]
-    cmd = [
-        sys.executable,
-        os.path.join(SCRIPTS, "energy.py"),
-        "--task=franka_grasp_snn",
-        f"--load_run={snn}",
-        f"--ann_load_run={ann}",
-        f"--out={args.out}",
-    ] + (["--force"] if args.force else [])
-    subprocess.run(cmd, check=True)
+def _write_sweep(results, out, force, concurrent=None) -> int:
+    document = write_sweep(results, out, git_commit(), force, concurrent)
+    print(markdown_table(document), end="")
+    print(f"[experiment] wrote {sweep_outputs(out, document['task'])[0]} and its figure")
+    return 0
 
 
 def main(argv=None) -> int:
-    """Run (train, evaluate, measure energy) and/or draw the page; returns the exit code."""
+    """Run (train, evaluate, measure energy) and/or draw the page, or sweep seeds; returns the exit code."""
     args = parse_args(argv)
+    if args.mode in ("sweep", "sweep-report"):
+        try:
+            if args.mode == "sweep":
+                return sweep(args)
+            results = load_speedruns(args.speedruns)
+            return _write_sweep(results, args.out or default_out(results[0]["card"]), args.force)
+        except (ValueError, OSError) as err:  # FileExistsError and FileNotFoundError are OSErrors
+            print(f"error: {err}", file=sys.stderr)
+            return 2
     if args.mode == "run":
         stamp = time.strftime("%m%d%H%M")
         try:
