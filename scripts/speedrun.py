@@ -158,6 +158,7 @@ def speedrun(args) -> dict:
         "torch": torch.__version__,
         # the training diagnostics every diagnostics_interval iterations (docs/diagnostics.md)
         "diagnostics": runner.logger.diagnostics_history,
+        "early_warning": runner.logger.early_warning,  # the dead-start verdict at iteration 100 (None before)
     }
     os.makedirs(os.path.dirname(checkpoint), exist_ok=True)
     os.makedirs(out_dir, exist_ok=True)

@@ -12,6 +12,7 @@ import git
 import torch
 from rsl_rl.utils.logger import Logger
 
+from grasp_gym.rl.dead_start import dead_start_verdict
 from grasp_gym.rl.diagnostics_log import console_block, read_record, write_scalars
 
 
@@ -31,6 +32,7 @@ class DeviceEpisodeLogger(Logger):
         new.diagnostics_source = None  # the algorithm whose take_diagnostics() is read at log time (the runner's)
         new.diagnostics_history = []  # every measured record, also without a writer (speedrun.py keeps them)
         new.last_episode_log = None  # the env's last non-empty extras["episode"], device tensors
+        new.early_warning = None  # the dead-start verdict, once the history reaches its check iteration
         return new
 
     def add_git_repo(self, path: str) -> None:
@@ -103,6 +105,10 @@ class DeviceEpisodeLogger(Logger):
         if self.writer is not None:
             write_scalars(self.writer, record)
             print(console_block(record))
+        if self.early_warning is None:
+            self.early_warning = dead_start_verdict(self.diagnostics_history)
+            if self.early_warning is not None and self.early_warning["dead_start"]:
+                print(f"[train] warning: {self.early_warning['message']}", flush=True)
 
 
 def _in_git_checkout(path: str) -> bool:

@@ -107,3 +107,16 @@ def test_learn_flushes_the_tensorboard_writer_after_its_last_scalar(tmp_path, mo
     runner.learn(num_learning_iterations=2)
     assert "add_scalar" in calls and calls[-1] == "flush"
     assert sorted(read_scalars(runner.logger.log_dir)["Perf/collection_time"]) == [0, 1]
+
+
+def test_a_run_keeps_its_diagnostics_with_the_episode_log(tmp_path, capsys):
+    cfg = SmallPPO()
+    cfg.algorithm.diagnostics_interval = 3
+    runner = GraspGymRunner(small_env(), train_cfg_to_runner_dict(cfg), str(tmp_path), device="cpu")
+    runner.learn(7)  # iterations 0..6 of 4 steps: measured at updates 1, 4 and 7
+    history = runner.logger.diagnostics_history
+    assert [r["iteration"] for r in history] == [0, 3, 6]
+    assert {"actor/update_kl", "critic/explained_variance", "actor/action_std_0"} <= set(history[0])
+    # the env logs its episode window every 24 steps: from iteration 6 (28 steps) the reward terms come along
+    assert not any(k.startswith("rew_") for k in history[0]) and any(k.startswith("rew_") for k in history[2])
+    assert "Diagnostics (iteration 6)" in capsys.readouterr().out
