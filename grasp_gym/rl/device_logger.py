@@ -8,6 +8,8 @@ written with a scatter (no sync); the deques rsl-rl's log() averages are filled 
 
 from __future__ import annotations
 
+import os
+
 import git
 import torch
 from rsl_rl.utils.logger import Logger
@@ -23,14 +25,15 @@ class DeviceEpisodeLogger(Logger):
         new.__dict__.update(logger.__dict__)
         new.rnd = bool(logger.cfg["algorithm"].get("rnd_cfg"))  # RND's extra buffers: rsl-rl's own bookkeeping
         new.last_iteration = None  # the last iteration log() was called for (the runner's completed iteration)
-        # rsl-rl stores the git state of its own install, which a pip install is not: keep only real checkouts
-        new.git_status_repos = [p for p in logger.git_status_repos if _in_git_checkout(p)]
+        # rsl-rl stores the git state of its own install: keep it only where a checkout tracks it (a clone of
+        # rsl-rl installed with -e), not a pip install, even one in a venv inside our checkout (.venv/)
+        new.git_status_repos = [p for p in logger.git_status_repos if _tracked_by_a_checkout(p)]
         new._init_rings()
         return new
 
     def add_git_repo(self, path: str) -> None:
-        """Also store the git state of the checkout holding path (skipped outside a git checkout)."""
-        if _in_git_checkout(path) and path not in self.git_status_repos:
+        """Also store the git state of the checkout holding path (skipped where no checkout tracks it)."""
+        if _tracked_by_a_checkout(path) and path not in self.git_status_repos:
             self.git_status_repos.append(path)
 
     def _init_rings(self) -> None:
@@ -85,10 +88,11 @@ class DeviceEpisodeLogger(Logger):
         super().log(it, *args, **kwargs)
 
 
-def _in_git_checkout(path: str) -> bool:
-    """True when path lies in a git working tree (what rsl-rl's _store_code_state can read)."""
+def _tracked_by_a_checkout(path: str) -> bool:
+    """True when a git working tree tracks path (a file) or files under it (a folder): lying inside one is not
+    enough, since a venv made in the checkout holds installed packages the checkout does not track."""
     try:
-        git.Repo(path, search_parent_directories=True)
-    except (git.InvalidGitRepositoryError, git.NoSuchPathError):
+        repo = git.Repo(path, search_parent_directories=True)
+        return bool(repo.git.ls_files("--", os.path.abspath(path)))
+    except (git.InvalidGitRepositoryError, git.NoSuchPathError, git.GitCommandError):
         return False
-    return True

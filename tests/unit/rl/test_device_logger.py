@@ -1,5 +1,6 @@
 """DeviceEpisodeLogger keeps the same last-100 episode returns and lengths as rsl-rl's own Logger, without syncs."""
 
+import git
 import torch
 from rsl_rl.utils.logger import Logger
 
@@ -69,3 +70,22 @@ def test_stores_the_git_state_of_checkouts_only(tmp_path):
     logger.add_git_repo(str(tmp_path))  # not in a checkout: skipped
     logger.add_git_repo(GRASP_GYM_ROOT_DIR)
     assert logger.git_status_repos == [GRASP_GYM_ROOT_DIR]
+
+
+def test_a_package_installed_in_a_venv_inside_a_checkout_is_not_stored(tmp_path):
+    """A venv made in the checkout (.venv/, as the README says) holds rsl-rl's install: inside the working tree,
+    not tracked by it, so not one more repository to store (issue 51)."""
+    checkout = tmp_path / "checkout"
+    repo = git.Repo.init(checkout)
+    (checkout / "code.py").write_text("x = 1\n")
+    repo.index.add(["code.py"])
+    repo.index.commit("code", author=git.Actor("t", "t@t"), committer=git.Actor("t", "t@t"))
+    installed = checkout / ".venv" / "lib" / "site-packages" / "rsl_rl" / "__init__.py"
+    installed.parent.mkdir(parents=True)
+    installed.write_text("")
+    _, logger = _loggers(tmp_path, 1)
+    logger.git_status_repos = []
+    logger.add_git_repo(str(installed))  # untracked (and not even ignored): skipped
+    logger.add_git_repo(str(checkout / "code.py"))
+    logger.add_git_repo(str(checkout))
+    assert logger.git_status_repos == [str(checkout / "code.py"), str(checkout)]
