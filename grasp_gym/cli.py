@@ -17,6 +17,7 @@ import torch
 from grasp_gym.config.checks import check_numbers
 from grasp_gym.config.device_defaults import fit_to_device
 from grasp_gym.config.overrides import apply_overrides, split_override
+from grasp_gym.cpu_threads import threads_note
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -133,7 +134,7 @@ def apply_args(args: argparse.Namespace, env_cfg, train_cfg) -> None:
     )
     if capped:
         why = "sim_device is cpu" if torch.cuda.is_available() else "No CUDA device"
-        print(f"{why}: running on the CPU with {' and '.join(capped)}")
+        print(f"{why}: running on the CPU with {' and '.join(capped)}, {threads_note(args.sim_device)}")
     if args.num_envs is not None:
         env_cfg.env.num_envs = args.num_envs
     if args.seed is not None:

@@ -18,6 +18,7 @@ from rsl_rl.utils import resolve_callable
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.config.fields import fresh_copy
+from grasp_gym.cpu_threads import use_cpu_threads
 from grasp_gym.rl.run_folder import write_run_folder
 from grasp_gym.rl.runner_cfg import train_cfg_to_runner_dict
 
@@ -67,8 +68,10 @@ class TaskRegistry:
         return fresh_copy(self.env_cfgs[name]), fresh_copy(self.train_cfgs[name])
 
     def make_env(self, name: str, env_cfg=None, device: str = "cpu", headless: bool = True):
-        """The env of task name with env_cfg (default: the registered one) on device ('cpu' or 'cuda:N')."""
+        """The env of task name with env_cfg (default: the registered one) on device ('cpu' or 'cuda:N'); on the CPU
+        torch is held to one thread (grasp_gym/cpu_threads.py: more collapse when another process takes a core)."""
         task_class = self.get_task_class(name)
+        use_cpu_threads(device)
         env_cfg = self.get_cfgs(name)[0] if env_cfg is None else env_cfg
         return task_class(cfg=env_cfg, sim_device=device, headless=headless)
 

@@ -10,6 +10,7 @@ PACKAGE = os.path.join(GRASP_GYM_ROOT_DIR, "grasp_gym")
 LAYERS = {
     "paths": 0,
     "seeding": 0,
+    "cpu_threads": 0,
     "config": 0,
     "sim": 1,
     "modules": 1,
