@@ -39,6 +39,17 @@ def positive_int(text: str) -> int:
     return value
 
 
+def non_negative_int(text: str) -> int:
+    """argparse type: an integer >= 0."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
+    return value
+
+
 def parse_device(device: str) -> str:
     """Validate 'cpu' | 'cuda' | 'cuda:N' and return it normalized ('cuda' -> 'cuda:0')."""
     text = str(device).strip().lower()
@@ -90,7 +101,15 @@ def parse_args(extra: list[dict] | None = None, argv: list[str] | None = None) -
     parser.add_argument("--num_envs", type=positive_int, default=None, help="number of parallel envs")
     parser.add_argument("--seed", type=int, default=None, help="random seed (-1 = random)")
     parser.add_argument("--max_iterations", type=positive_int, default=None, help="PPO iterations to run")
-    parser.add_argument("--headless", action="store_true", default=False, help="no viewer")
+    parser.add_argument(
+        "--headless",
+        action="store_true",
+        default=False,
+        help="no window (without it a viewer shows one env live; where no display is, the run says so and goes on)",
+    )
+    parser.add_argument(
+        "--viewer_env", type=non_negative_int, default=None, metavar="N", help="the env the viewer shows (default 0)"
+    )
     parser.add_argument("--sim_device", type=_device_arg, default=default_device(), help="cpu | cuda | cuda:N")
     parser.add_argument("--rl_device", type=_device_arg, default=None, help="policy device (default: sim_device)")
     parser.add_argument("--experiment_name", type=str, default=None, help="log folder under logs/")
@@ -137,6 +156,8 @@ def apply_args(args: argparse.Namespace, env_cfg, train_cfg) -> None:
         print(f"{why}: running on the CPU with {' and '.join(capped)}, {threads_note(args.sim_device)}")
     if args.num_envs is not None:
         env_cfg.env.num_envs = args.num_envs
+    if getattr(args, "viewer_env", None) is not None:
+        env_cfg.viewer.env_id = args.viewer_env
     if args.seed is not None:
         train_cfg.seed = args.seed
     runner = train_cfg.runner

@@ -8,7 +8,8 @@
 
 Runs are looked up in $GRASP_GYM_LOG_DIR/<experiment_name>/ (default: the repo's logs/): the run whose last
 checkpoint is newest and its highest checkpoint, unless named. The policy acts deterministically (the actor's mean
-action). Outputs go beside the checkpoint (a checkpoint in a tracked folder of the repo, such as pretrained/: under
+action). Without --headless a window shows env 0 (--viewer_env N) at real time: Space pauses, Right steps, F runs
+fast. Outputs go beside the checkpoint (a checkpoint in a tracked folder of the repo, such as pretrained/: under
 logs/play/ instead), or into --out; a file that exists is replaced only with --force.
 """
 

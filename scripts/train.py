@@ -38,7 +38,10 @@ def train(args) -> str | None:
         f"[train] building {args.task}: warp compiles its kernels now on first use (minutes on a fresh machine, "
         "seconds once cached in ~/.cache/warp)"
     )
-    env = task_registry.make_env(args.task, env_cfg, args.sim_device, args.headless)
+    if not any(item.startswith("viewer.real_time=") for item in args.overrides):
+        env_cfg.viewer.real_time = False  # a window on training shows it as fast as it runs (F toggles real time)
+    headless = args.headless or not dist.is_main  # one window, rank 0's
+    env = task_registry.make_env(args.task, env_cfg, args.sim_device, headless)
     # rsl-rl all-reduces gradients over ranks itself (WORLD_SIZE > 1); only rank 0 writes a run folder
     log_dir = (
         new_run_dir(os.path.join(log_root(), runner_cfg.experiment_name), runner_cfg.run_name) if dist.is_main else None

@@ -80,6 +80,14 @@ def grasp_script(cube, lift: float = 0.10) -> list:
     ]
 
 
+def display_env(display):
+    """os.environ for a child that opens windows on display (the xvfb fixture's), without this process's offscreen
+    GL choice."""
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "WAYLAND_DISPLAY")}
+    env["DISPLAY"] = display
+    return env
+
+
 def run_script(script, *args, log_dir, timeout=300, device="cpu", env=None):
     """Run scripts/<script> with GRASP_GYM_LOG_DIR=log_dir (train.py and play.py on device) as a process of its
     own (see run_scripts); returns the CompletedProcess."""
@@ -90,8 +98,11 @@ def run_scripts(cases, log_dir, timeout=600, device="cpu", parallel=2, env=None)
     """Run [(script, args), ...], `parallel` at a time, each as a process of its own with its own state, exit code
     and captured stdout / stderr: a child forked from one server process per test session, which has the scripts
     and the stack imported (a fresh interpreter spends 13 s on them on a 2-core CPU). `env` replaces os.environ
-    (GRASP_GYM_LOG_DIR=log_dir is set either way, unless log_dir is None). Returns one CompletedProcess per case."""
-    environ = dict(os.environ if env is None else env, PYTHONUNBUFFERED="1")
+    (GRASP_GYM_LOG_DIR=log_dir is set either way, unless log_dir is None); without it the scripts see no display,
+    so they open no window (display_env gives one). Returns one CompletedProcess per case."""
+    if env is None:
+        env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    environ = dict(env, PYTHONUNBUFFERED="1")
     if log_dir is not None:
         environ["GRASP_GYM_LOG_DIR"] = str(log_dir)
     argvs = [

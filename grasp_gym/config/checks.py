@@ -27,6 +27,7 @@ RANGES = {
     "normalization.clip_observations": [(">", 0)],
     "noise.noise_level": [(">=", 0)],
     "success.hold_steps": [(">=", 1)],
+    "viewer.env_id": [(">=", 0)],
     "train.seed": [(">=", -1)],
     "train.runner.num_steps_per_env": [(">=", 1)],
     "train.runner.max_iterations": [(">=", 1)],

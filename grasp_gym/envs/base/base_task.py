@@ -11,7 +11,7 @@ from tensordict import TensorDict
 from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.config.base_config import public_fields
 from grasp_gym.curriculum import Curriculum
-from grasp_gym.envs.base import step_recording
+from grasp_gym.envs.base import live_view, step_recording
 from grasp_gym.envs.base.domain_rand import DomainRandomizer, per_world_fields
 from grasp_gym.envs.base.episode_stats import EpisodeStats
 from grasp_gym.envs.base.observations import ObservationBuilder
@@ -113,6 +113,7 @@ class BaseTask(TaskHooks, VecEnv):
                 f"env.num_observations={cfg.env.num_observations} but the policy terms "
                 f"{cfg.observations.policy} make {self.num_obs} entries"
             )
+        self.viewer = None if headless else live_view.open_for(self)  # None: headless, or no display (said why)
 
     # ------------------------------------------------------------------ rsl-rl VecEnv
     def get_observations(self) -> TensorDict:
@@ -136,6 +137,8 @@ class BaseTask(TaskHooks, VecEnv):
             self._device_step()
             self._eager_steps += 1
         self._host_post_step()
+        if self.viewer is not None:
+            self.viewer = live_view.show(self, self.viewer)
         return self._observations_out(), self.rew_buf, self.reset_buf.long(), self.extras
 
     def _observations_out(self) -> TensorDict:

@@ -108,6 +108,8 @@ class BaseTaskCfg(BaseConfig):
         camera = "overview"
         width = 640
         height = 480
+        env_id = 0  # the env the window shows when a script runs without --headless (--viewer_env)
+        real_time = True  # the window paces the run to the env's time (train.py: as fast as it runs; F toggles)
 
 
 class BaseTaskCfgPPO(BaseConfig):
