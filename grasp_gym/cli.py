@@ -145,15 +145,17 @@ def parse_args(extra: list[dict] | None = None, argv: list[str] | None = None) -
     return args
 
 
-def apply_args(args: argparse.Namespace, env_cfg, train_cfg) -> None:
+def apply_args(args: argparse.Namespace, env_cfg, train_cfg, trains: bool = True) -> None:
     """Apply the command line to the configs, in this order: the CPU sizes (where no size flag is given), the
-    flags, the --set overrides, then the number checks (ValueError naming the field)."""
+    flags, the --set overrides, then the number checks (ValueError naming the field). On the CPU one line says so,
+    with the CPU sizes taken (the iterations only where the script trains) and torch's thread count."""
     capped = fit_to_device(
         None if args.num_envs else env_cfg, None if args.max_iterations else train_cfg, args.sim_device
     )
-    if capped:
-        why = "sim_device is cpu" if torch.cuda.is_available() else "No CUDA device"
-        print(f"{why}: running on the CPU with {' and '.join(capped)}, {threads_note(args.sim_device)}")
+    if str(args.sim_device).startswith("cpu"):
+        why = "sim_device is cpu" if torch.cuda.is_available() else "no CUDA device"
+        said = [size for size in capped if trains or "iterations" not in size] + [threads_note(args.sim_device)]
+        print(f"running on the CPU ({why}): {', '.join(said)}")
     if args.num_envs is not None:
         env_cfg.env.num_envs = args.num_envs
     if getattr(args, "viewer_env", None) is not None:
@@ -174,15 +176,16 @@ def apply_args(args: argparse.Namespace, env_cfg, train_cfg) -> None:
     check_numbers(env_cfg, train_cfg)  # a NaN scale or a negative dt fails here, before anything is built
 
 
-def configs_for(args: argparse.Namespace) -> tuple:
-    """(env_cfg, train_cfg) of args.task with the command line applied; also shows or hides warp's info lines."""
+def configs_for(args: argparse.Namespace, trains: bool = True) -> tuple:
+    """(env_cfg, train_cfg) of args.task with the command line applied (trains: the script trains, so its CPU line
+    names the iterations); also shows or hides warp's info lines."""
     import grasp_gym.envs  # noqa: F401  (registers the tasks)
     from grasp_gym.registry import task_registry
     from grasp_gym.sim import set_warp_verbose
 
     set_warp_verbose(args.verbose)
     env_cfg, train_cfg = task_registry.get_cfgs(args.task)
-    apply_args(args, env_cfg, train_cfg)
+    apply_args(args, env_cfg, train_cfg, trains)
     return env_cfg, train_cfg
 
 

@@ -57,7 +57,7 @@ def run(args) -> int:
     out_dir = args.out or os.path.join(log_root(), "nir_closed_loop")
     path = os.path.join(out_dir, "nir_closed_loop.json")
     refuse_existing([path], args.force)
-    env_cfg, train_cfg = cli.configs_for(args)
+    env_cfg, train_cfg = cli.configs_for(args, trains=False)
     env_cfg.sim.compile_env_step = False  # a few thousand steps do not repay the compilation
     evaluation_ranges(env_cfg.domain_rand)  # a randomized task is checked on its full ranges, not its ramp
     env = task_registry.make_env(args.task, env_cfg, args.sim_device)

@@ -159,7 +159,7 @@ def play(args) -> dict | None:
     from grasp_gym.seeding import set_seed
 
     episodes_given, num_envs_given = args.episodes is not None, args.num_envs is not None
-    env_cfg, train_cfg = cli.configs_for(args)
+    env_cfg, train_cfg = cli.configs_for(args, trains=False)
     path = cli.checkpoint_to_load(args, train_cfg)
     stem = os.path.splitext(os.path.basename(path))[0] + (f"_{args.quantize}" if args.quantize else "")
     on_cpu = str(args.sim_device).startswith("cpu")

@@ -66,7 +66,7 @@ def evaluate_settings(args) -> list:
 
     rows = []
     for name in args.settings:
-        env_cfg, train_cfg = cli.configs_for(args)
+        env_cfg, train_cfg = cli.configs_for(args, trains=False)
         overrides = {**NOMINAL, **SETTINGS[name]}
         apply_overrides(env_cfg, None, [f"{k}={v!r}" for k, v in overrides.items()])
         evaluation_ranges(env_cfg.domain_rand)

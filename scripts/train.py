@@ -47,14 +47,9 @@ def train(args) -> str | None:
         new_run_dir(os.path.join(log_root(), runner_cfg.experiment_name), runner_cfg.run_name) if dist.is_main else None
     )
     runner = task_registry.make_runner(env, train_cfg, log_dir, args.rl_device)
-    cpu_default = (
-        " (the CPU default; use --max_iterations to change)"
-        if (args.max_iterations is None and str(env.device).startswith("cpu"))
-        else ""
-    )
     print(
-        f"[train] {args.task}: {env.num_envs} envs on {env.device}, {runner_cfg.max_iterations} iterations"
-        f"{cpu_default}, logging to {log_dir}"
+        f"[train] {args.task}: {env.num_envs} envs on {env.device}, {runner_cfg.max_iterations} iterations, "
+        f"logging to {log_dir}"
     )
     try:
         runner.learn(num_learning_iterations=runner_cfg.max_iterations, init_at_random_ep_len=True)

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
+import logging
 import os
+import warnings
 from collections.abc import Callable
 
 DEFAULT_FORMATS = "jit,onnx"
@@ -14,12 +17,29 @@ def _export_jit(runner, out_dir: str) -> str:
     return os.path.join(out_dir, "policy.pt")
 
 
+@contextlib.contextmanager
+def _quiet_onnx_exporter():
+    """torch's ONNX exporter without the lines that look like failure and are not: one "torchvision is not
+    installed. Skipping torchvision::nms" warning per torchvision op (our actor has none) and pytree's LeafSpec
+    deprecation; its errors and other warnings still show."""
+    registration = logging.getLogger("torch.onnx._internal.exporter._registration")
+    level = registration.level
+    registration.setLevel(logging.ERROR)
+    try:
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message=r".*isinstance\(treespec, LeafSpec\)", category=FutureWarning)
+            yield
+    finally:
+        registration.setLevel(level)
+
+
 def _export_onnx(runner, out_dir: str) -> str:
     """ONNX (opset 18) of the deterministic actor, input "obs" [1, N0], output "actions", in one file."""
     import onnx
 
     path = os.path.join(out_dir, "policy.onnx")
-    runner.export_policy_to_onnx(out_dir, filename="policy.onnx")
+    with _quiet_onnx_exporter():
+        runner.export_policy_to_onnx(out_dir, filename="policy.onnx")
     # torch's exporter may put the weights beside the graph (policy.onnx.data); the actor is small, so embed
     # them: a copied policy.onnx then works on its own
     model = onnx.load(path, load_external_data=False)

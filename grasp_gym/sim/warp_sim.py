@@ -11,6 +11,8 @@ import numpy as np
 import torch
 import warp as wp
 
+from grasp_gym.sim.warp_start import start_warp
+
 
 class ContactCapacityError(RuntimeError):
     """Raised when MuJoCo Warp had to drop contacts or constraints (nconmax/njmax too small)."""
@@ -86,6 +88,7 @@ class WarpSim:
     ) -> None:
         """per_world_fields: Model fields (MuJoCo Warp's "*"-batched ones, e.g. "geom_friction") that get one row
         per world, so each world can carry its own value (domain randomization); the others stay shared."""
+        start_warp()  # before anything else touches warp: its no-driver line dropped on a CPU machine
         self.mjm = mjm
         self.num_worlds = num_worlds
         self.decimation = sim_cfg.decimation

@@ -40,6 +40,15 @@ def test_play_prints_success_table_and_writes_eval_json(played):
     assert math.isfinite(result["mean_return"]) and result["episodes_per_s"] > 0
 
 
+def test_a_cpu_play_says_once_where_it_runs_and_nothing_that_looks_like_failure(played):
+    p, _ = played
+    for noise in ("Warp CUDA warning", "torchvision", "LeafSpec", "Warning"):  # warp, the ONNX exporter, pytree
+        assert noise not in p.stderr, p.stderr[-3000:]
+    assert [line for line in p.stdout.splitlines() if "CPU" in line] == [
+        "running on the CPU (no CUDA device): 1 torch thread (OMP_NUM_THREADS to change)"
+    ]
+
+
 def test_play_geometry_traces_the_episode_up_to_its_time_out(played):
     p, run = played
     with open(os.path.join(run, "geometry_model_3.json")) as f:

@@ -41,6 +41,10 @@ def test_train_output_is_short_and_says_what_to_run_next(first_run):
     out = p.stdout + p.stderr
     assert not re.search(r"^Module .* load on device", out, re.M)  # warp's ~40 lines need --verbose
     assert "Could not find git repository" not in out  # rsl-rl's pip install is not a checkout
+    assert "Warp CUDA warning" not in out  # warp's no-driver line: one line of ours says where it runs instead
+    assert [line for line in p.stdout.splitlines() if "CPU" in line] == [
+        "running on the CPU (no CUDA device): 1 torch thread (OMP_NUM_THREADS to change)"
+    ]
     assert p.stdout.rstrip().splitlines()[-2:] == [
         f"[train] done: the policy is {run}/model_1.pt",
         f"[train] next, evaluate it: python scripts/play.py --task={TASK} --checkpoint_path={run}/model_1.pt "

@@ -57,6 +57,6 @@ def test_without_a_display_play_says_so_in_one_line_and_runs_headless(tmp_path):
 def test_a_viewer_env_the_run_does_not_have_is_one_line_and_exit_2(tmp_path):
     played = run_script("play.py", *PLAY, "--viewer_env", "5", log_dir=tmp_path)
     assert played.returncode == 2
-    assert played.stderr.strip().splitlines()[-1:] == [
+    assert played.stderr.strip().splitlines() == [
         "error: viewer.env_id = 5: this run has 2 envs (0..1); --viewer_env picks one"
     ]

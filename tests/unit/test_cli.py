@@ -82,7 +82,15 @@ def test_cpu_sizes_unless_a_flag_names_them(capsys):
     apply_args(cpu_args(), env_cfg, train_cfg)
     assert env_cfg.env.num_envs == ChildCfg().env.cpu_num_envs == 64
     assert train_cfg.runner.max_iterations == SmallPPO().runner.cpu_max_iterations == 30
-    assert "64 envs (--num_envs to change) and 30 iterations (--max_iterations to change)" in capsys.readouterr().out
+    why = "sim_device is cpu" if torch.cuda.is_available() else "no CUDA device"
+    assert capsys.readouterr().out.splitlines() == [
+        f"running on the CPU ({why}): 64 envs (--num_envs to change), 30 iterations (--max_iterations to change), "
+        "1 torch thread (OMP_NUM_THREADS to change)"
+    ]
+    apply_args(cpu_args(), ChildCfg(), SmallPPO(), trains=False)  # play, say: no iterations to speak of
+    assert capsys.readouterr().out.splitlines() == [
+        f"running on the CPU ({why}): 64 envs (--num_envs to change), 1 torch thread (OMP_NUM_THREADS to change)"
+    ]
     env_cfg, train_cfg = ChildCfg(), SmallPPO()
     apply_args(cpu_args("--num_envs", "100", "--max_iterations", "40"), env_cfg, train_cfg)
     assert env_cfg.env.num_envs == 100 and train_cfg.runner.max_iterations == 40
