@@ -76,9 +76,10 @@ class TaskRegistry:
         return task_class(cfg=env_cfg, sim_device=device, headless=headless)
 
     @staticmethod
-    def make_runner(env, train_cfg, log_dir: str | None = None, device: str = "cpu"):
+    def make_runner(env, train_cfg, log_dir: str | None = None, device: str = "cpu", task: str | None = None):
         """The rsl-rl runner of train_cfg for env, on device; log_dir (a new folder) receives the configs and the
-        checkpoints, None writes nothing.
+        checkpoints, None writes nothing. task (the registered name) is saved in its checkpoints and named when one
+        of another task does not fit.
 
         With train_cfg.runner.resume, the checkpoint train_cfg.runner.resume_path is loaded before anything is
         written, so a missing, unsafe or unfitting one (CheckpointError) leaves no run folder behind."""
@@ -88,6 +89,8 @@ class TaskRegistry:
             raise ValueError("train.runner.resume is set but no checkpoint (train.runner.resume_path) is given")
         runner_class = resolve_callable(train_cfg.runner_class_name)
         runner = runner_class(env, train_cfg_to_runner_dict(train_cfg), log_dir, device=device)
+        if hasattr(runner, "task_name"):
+            runner.task_name = task
         if hasattr(runner, "add_git_repo_to_log"):
             runner.add_git_repo_to_log(GRASP_GYM_ROOT_DIR)  # the run's git diff covers our code too
         if resume_path is not None:

@@ -63,7 +63,7 @@ def run(args) -> int:
     env = task_registry.make_env(args.task, env_cfg, args.sim_device)
     results = []
     for k, checkpoint in enumerate(args.checkpoints):
-        runner = task_registry.make_runner(env, train_cfg, None, args.rl_device)
+        runner = task_registry.make_runner(env, train_cfg, None, args.rl_device, task=args.task)
         runner.load(checkpoint, load_cfg={"actor": True}, map_location=args.rl_device)
         folder = os.path.join(out_dir, f"policy_{k}")
         result = {

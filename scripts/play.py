@@ -181,7 +181,7 @@ def play(args) -> dict | None:
             raise ValueError(f"--video_envs {args.video_envs} > the {env.num_envs} envs of this run")
         make_renderer(env, range(args.video_envs)).close()  # camera, size and GL fail now, not after the evaluation
     train_cfg.runner.resume = False  # play loads the checkpoint itself, into a runner that writes nothing
-    runner = task_registry.make_runner(env, train_cfg, None, args.rl_device)
+    runner = task_registry.make_runner(env, train_cfg, None, args.rl_device, task=args.task)
     print(f"[play] {args.task}: loading {path}")
     runner.load(path, map_location=str(args.rl_device))
     if args.quantize:

@@ -73,7 +73,7 @@ def evaluate_settings(args) -> list:
         env_cfg.sim.compile_env_step = False
         env = task_registry.make_env(args.task, env_cfg, args.sim_device)
         for checkpoint in args.checkpoints:
-            runner = task_registry.make_runner(env, train_cfg, None, args.rl_device)
+            runner = task_registry.make_runner(env, train_cfg, None, args.rl_device, task=args.task)
             runner.load(checkpoint, load_cfg={"actor": True}, map_location=args.rl_device)
             policy = lift_after_grasp(env, runner.get_inference_policy(device=args.rl_device))
             result = evaluate_policy(env, policy, args.episodes, progress=False)

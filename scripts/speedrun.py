@@ -92,7 +92,7 @@ def speedrun(args) -> dict:
     clock.lap("configs")
     env = task_registry.make_env(args.task, env_cfg, args.sim_device)
     clock.lap("env_build")
-    runner = task_registry.make_runner(env, train_cfg, None, args.rl_device)
+    runner = task_registry.make_runner(env, train_cfg, None, args.rl_device, task=args.task)
     clock.lap("runner_build")
     warm_up_env(env)
     clock.lap("env_warm_up")

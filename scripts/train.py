@@ -46,7 +46,7 @@ def train(args) -> str | None:
     log_dir = (
         new_run_dir(os.path.join(log_root(), runner_cfg.experiment_name), runner_cfg.run_name) if dist.is_main else None
     )
-    runner = task_registry.make_runner(env, train_cfg, log_dir, args.rl_device)
+    runner = task_registry.make_runner(env, train_cfg, log_dir, args.rl_device, task=args.task)
     print(
         f"[train] {args.task}: {env.num_envs} envs on {env.device}, {runner_cfg.max_iterations} iterations, "
         f"logging to {log_dir}"

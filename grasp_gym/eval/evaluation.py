@@ -69,12 +69,13 @@ def evaluate_policy(env, policy, num_episodes: int, progress: bool = True) -> di
     max_steps = int(quota.max()) * int(env.max_episode_length) + 1
     recurrent = bool(getattr(policy, "is_recurrent", False))
 
-    start, steps, done_total = time.perf_counter(), 0, 0
-    # the bar counts decisions, so it moves from the first step (episodes all end together at the time-out)
+    start, steps, done_total, shown = time.perf_counter(), 0, 0, 0
+    # the bar counts decisions, so it moves from the first step; the episodes all end together at the time-out,
+    # so their count is shown only once some have ended ("0/64 episodes" until the end looked stuck)
     bar = tqdm(
         total=int(quota.max()) * int(env.max_episode_length),
         desc="evaluate",
-        unit="step",
+        unit="decision",
         disable=not progress,
         leave=False,
     )
@@ -118,7 +119,9 @@ def evaluate_policy(env, policy, num_episodes: int, progress: bool = True) -> di
                 policy.reset(dones)
             done_total = int(torch.minimum(count, quota).sum())  # one host sync per step, for the stop
             bar.update(1)
-            bar.set_postfix_str(f"{done_total}/{num_episodes} episodes", refresh=False)
+            if done_total != shown:
+                shown = done_total
+                bar.set_postfix_str(f"{done_total}/{num_episodes} episodes ended")
     bar.close()
     wall = time.perf_counter() - start
     return _summary(env, int(num_episodes), sums, flag_sums, time_sums, steps, wall)

@@ -142,7 +142,8 @@ def record_video(
     progress: bool = True,
 ) -> dict:
     """Reset env, run policy for num_steps decisions (default one episode) and write one frame per decision of the
-    worlds env_ids (tiled) to the MP4 path at 1/env.dt fps; camera/size default to env.cfg.viewer."""
+    worlds env_ids (tiled) to the MP4 path at 1/env.dt fps; camera/size default to env.cfg.viewer. The frame of a
+    decision that ends a world's episode shows the state it ended in, not the next episode's reset."""
     import imageio.v2 as imageio
 
     num_steps = int(num_steps or env.max_episode_length)
@@ -164,17 +165,29 @@ def record_video(
         ffmpeg_log_level="error",
     )
     recurrent = bool(getattr(policy, "is_recurrent", False))
+    ids = renderer.env_ids
+    # a world whose episode ends at a decision is reset inside that step: its frame is the state it ended in (the
+    # env copies it before the reset, in an eager step, which a recorded CUDA graph would not) and its goal
+    kept_capture, env.capture_step_enabled = env.capture_step_enabled, False
+    env.final_qpos = torch.zeros_like(env.sim.qpos)
     try:
         with torch.inference_mode():
             obs = env.reset()
             for _ in tqdm(range(num_steps), desc="video", unit="frame", disable=not progress, leave=False):
+                markers_before = env.render_markers(ids)
                 obs, _, dones, _ = env.step(policy(obs))
                 if recurrent:
                     policy.reset(dones)
-                writer.append_data(renderer.render(env.sim.qpos, env.render_markers(renderer.env_ids)))
+                ended = dones.bool()
+                qpos = torch.where(ended.unsqueeze(1), env.final_qpos, env.sim.qpos)
+                ended_ids = {i for i in ids if bool(ended[i])}
+                markers = [m for m in env.render_markers(ids) if m[0] not in ended_ids]
+                markers += [m for m in markers_before if m[0] in ended_ids]
+                writer.append_data(renderer.render(qpos, markers))
         writer.close()
         os.replace(partial, path)
     finally:
+        env.final_qpos, env.capture_step_enabled = None, kept_capture
         renderer.close()
         if not writer.closed:
             writer.close()

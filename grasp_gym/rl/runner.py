@@ -7,6 +7,7 @@ import os
 
 from rsl_rl.runners import OnPolicyRunner
 
+from grasp_gym.rl.checkpoint_fit import misfit_message
 from grasp_gym.rl.checkpoints import CheckpointError, load_checkpoint
 from grasp_gym.rl.device_logger import DeviceEpisodeLogger
 
@@ -31,6 +32,7 @@ class GraspGymRunner(OnPolicyRunner):
         super().__init__(env, train_cfg, log_dir=log_dir, device=device)
         self.logger = DeviceEpisodeLogger.from_logger(self.logger)
         self.saved_on_interrupt: str | None = None  # the checkpoint a Ctrl-C left (save_last_completed)
+        self.task_name: str | None = None  # the registered task (registry.make_runner): saved in checkpoints
 
     def add_git_repo_to_log(self, path: str) -> None:
         """Store the git state of the checkout holding path in the run folder (rsl-rl keeps a list of them)."""
@@ -68,6 +70,8 @@ class GraspGymRunner(OnPolicyRunner):
     def save(self, path: str, infos: dict | None = None) -> None:
         """Save models, optimizer, iteration and (if the env has state_dict()) the env state to path."""
         infos = dict(infos) if infos else {}
+        if self.task_name:
+            infos["task"] = self.task_name  # a checkpoint that does not fit another task says which one it is
         state_dict = getattr(self.env, "state_dict", None)
         if callable(state_dict):
             infos["env_state"] = state_dict()
@@ -85,7 +89,8 @@ class GraspGymRunner(OnPolicyRunner):
             load_iteration = self.alg.load(loaded, load_cfg, strict)
         except (RuntimeError, KeyError, ValueError, IndexError) as err:
             reason = next((line.strip() for line in str(err).splitlines() if line.strip()), type(err).__name__)
-            raise CheckpointError(f"{path} does not fit the models of this task ({reason})") from None
+            models = {name: getattr(self.alg, name) for name in ("actor", "critic") if hasattr(self.alg, name)}
+            raise CheckpointError(misfit_message(path, self.task_name, loaded, models, reason)) from None
         if load_iteration:
             self.current_learning_iteration = self.logger.last_iteration = int(loaded["iter"])
         infos = loaded["infos"]

@@ -46,9 +46,15 @@ BAD_INPUT = [
         r"weights\.pt is not an rsl-rl policy checkpoint: it has "
         r"no actor_state_dict, critic_state_dict",
     ),
-    # an ANN checkpoint for the SNN task: its layers do not fit the spiking models
-    ("train.py", ["--checkpoint_path", ANN_CHECKPOINT], r"model_299\.pt does not fit the models of this task \("),
-    ("play.py", ["--checkpoint_path", ANN_CHECKPOINT], r"model_299\.pt does not fit the models of this task \("),
+    # an ANN checkpoint for the SNN task: its layers do not fit the spiking models, and the error says whose it is
+    (
+        "train.py",
+        ["--checkpoint_path", ANN_CHECKPOINT],
+        r"model_299\.pt does not fit the models of this task \(franka_grasp_snn\): trained on franka_grasp_ann "
+        r"\(its run\.yaml\); actor: 4 keys missing from the file \(mlp\.fc_in\.bias, .*\), 4 keys not in this model "
+        r"\(mlp\.0\.bias, mlp\.0\.weight, mlp\.2\.bias and 1 more\); critic: ",
+    ),
+    ("play.py", ["--checkpoint_path", ANN_CHECKPOINT], r"model_299\.pt does not fit the models of this task \(franka"),
 ]
 
 

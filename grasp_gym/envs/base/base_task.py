@@ -72,6 +72,7 @@ class BaseTask(TaskHooks, VecEnv):
         self.extras: dict = {}
         self.step_extras: dict = {}  # task entries of extras, device buffers written in place by the step
         self.capture_step_enabled = True  # False: step eagerly even where a recording exists (benchmarks)
+        self.final_qpos = None  # a [num_envs, nq] buffer here: each reset first copies the ending episodes' qpos
         self._step_graph = None
         self._step_outputs: dict = {}
         self._eager_steps = 0
@@ -268,6 +269,8 @@ class BaseTask(TaskHooks, VecEnv):
             if self.domain_rand.ramping:  # before the outcome is cleared: the finished episodes move the ramp
                 self.domain_rand.advance_ramp(mask, self._episode_outcome())
             self.domain_rand.resample(mask)  # first: the reset state may depend on them (the cube's rest height)
+        if self.final_qpos is not None:  # the ending episodes' last state, for a video's last frame (record_video)
+            torch.where(mask.unsqueeze(1), self.sim.qpos, self.final_qpos, out=self.final_qpos)
         qpos, qvel, ctrl = self._sample_reset_state(mask)
         self.sim.reset_worlds(mask, qpos, qvel, ctrl)
         self.episode_length_buf.masked_fill_(mask, 0)

@@ -1,6 +1,7 @@
 """evaluate_policy on a real CPU env: Wilson intervals, every episode counted once, the return split by term."""
 
 import json
+import re
 
 import pytest
 import torch
@@ -57,3 +58,15 @@ def test_evaluate_splits_the_return_into_its_reward_terms():
     assert sum(terms.values()) == pytest.approx(result["mean_return"], rel=1e-5)
     assert terms["task"] == 0.0  # nothing is grasped: the gripper starts about 0.5 m from the cube (d_mid)
     assert terms["prox_align"] > 0.0 and terms["pose_penalty"] <= 0.0  # 1 - tanh(.) > 0; the penalty is minus a norm
+
+
+def test_the_progress_bar_counts_decisions_and_episodes_as_they_end(capsys):
+    env = make_cpu_env(2, TASK, **{"env.episode_length_s": 0.5})  # 25 decisions per episode
+    zeros = torch.zeros(env.num_envs, env.num_actions)
+    evaluate_policy(env, lambda obs: zeros, num_episodes=4, progress=True)  # two rounds of 2 episodes
+    bar = capsys.readouterr().err
+    first_end = bar.index("2/4 episodes ended")
+    # decisions counted before any episode ended (tqdm redraws every 0.1 s; a round takes several of those)
+    assert re.search(r"\| +([1-9]|1\d|2[0-4])/50 ", bar[:first_end])
+    assert "4/4 episodes ended" in bar and "50/50" in bar
+    assert "0/4 episodes" not in bar  # no count that looks stuck until the end

@@ -31,3 +31,30 @@ def test_the_goal_marker_is_drawn_in_its_world_only(renderer_and_env):
     new_green = green(with_goal) & ~green(plain)  # the sphere (its shadow on the table changes other pixels too)
     assert new_green[:, :160].sum() > 20  # drawn into world 0, the left half of the tiled frame
     assert not (np.abs(with_goal - plain)[:, 160:] > 0).any()  # world 1 is untouched
+
+
+def test_the_frame_of_the_decision_that_ends_an_episode_shows_how_it_ended(tmp_path):
+    """The time-out resets the world inside the last step: its frame is the state the episode ended in, not the
+    next episode's reset pose (which the env holds once the video is done)."""
+    import imageio.v2 as imageio
+    import torch
+
+    from grasp_gym.eval.video import make_renderer, record_video
+
+    env = make_cpu_env(1, **{"env.episode_length_s": 0.5})  # 25 decisions
+    push = lambda obs: torch.full((1, env.num_actions), 0.8)  # noqa: E731  (the arm travels far from its reset)
+    path = str(tmp_path / "episode.mp4")
+    record_video(
+        env, push, path, num_steps=env.max_episode_length, width=160, height=128, progress=False
+    )  # sizes of 16s: no padding
+    reader = imageio.get_reader(path, format="FFMPEG")
+    frames = [frame.astype(float) for frame in reader]
+    reader.close()
+    assert len(frames) == env.max_episode_length
+    renderer = make_renderer(env, (0,), width=160, height=128)
+    next_start = renderer.render(env.sim.qpos).astype(float)
+    renderer.close()
+    assert env.final_qpos is None and env.capture_step_enabled  # the env is handed back as it was
+    last, before = frames[-1], frames[-2]
+    step_apart, reset_apart = np.abs(last - before).mean(), np.abs(last - next_start).mean()
+    assert reset_apart > 4 * step_apart, (step_apart, reset_apart)
