@@ -25,8 +25,8 @@ torch_install=()
 if ! "$py" -c "import torch" >/dev/null 2>&1; then
   if [ -e /proc/driver/nvidia/version ] || nvidia-smi -L >/dev/null 2>&1; then
     torch_install=("$py" -m pip install "torch==2.13.0")  # a GPU: PyPI's build, with CUDA
-  else
-    torch_install=("$py" -m pip install "torch==2.13.0" --extra-index-url "$cpu_index")
+  else  # torch's own wheel alone from the CPU index; its dependencies come from the usual one, below
+    torch_install=("$py" -m pip install "torch==2.13.0" --no-deps --extra-index-url "$cpu_index")
   fi
 fi
 if [ "$dry" = 1 ]; then
@@ -40,6 +40,7 @@ if [ "$dry" = 1 ]; then
 fi
 if [ "${#torch_install[@]}" != 0 ]; then
   "${torch_install[@]}" -q
+  "$py" -m pip install -q "torch==$("$py" -c "import importlib.metadata as m; print(m.version('torch'))")"
 fi
 # the torch now installed stays as it is, in both modes
 keep_torch=$(mktemp)
