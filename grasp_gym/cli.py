@@ -17,6 +17,7 @@ import torch
 from grasp_gym.config.checks import check_numbers
 from grasp_gym.config.device_defaults import fit_to_device
 from grasp_gym.config.overrides import apply_overrides, split_override
+from grasp_gym.cpu_threads import threads_note
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -35,6 +36,17 @@ def positive_int(text: str) -> int:
         raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
     if value < 1:
         raise argparse.ArgumentTypeError(f"must be a positive integer, got {value}")
+    return value
+
+
+def non_negative_int(text: str) -> int:
+    """argparse type: an integer >= 0."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
     return value
 
 
@@ -89,7 +101,15 @@ def parse_args(extra: list[dict] | None = None, argv: list[str] | None = None) -
     parser.add_argument("--num_envs", type=positive_int, default=None, help="number of parallel envs")
     parser.add_argument("--seed", type=int, default=None, help="random seed (-1 = random)")
     parser.add_argument("--max_iterations", type=positive_int, default=None, help="PPO iterations to run")
-    parser.add_argument("--headless", action="store_true", default=False, help="no viewer")
+    parser.add_argument(
+        "--headless",
+        action="store_true",
+        default=False,
+        help="no window (without it a viewer shows one env live; where no display is, the run says so and goes on)",
+    )
+    parser.add_argument(
+        "--viewer_env", type=non_negative_int, default=None, metavar="N", help="the env the viewer shows (default 0)"
+    )
     parser.add_argument("--sim_device", type=_device_arg, default=default_device(), help="cpu | cuda | cuda:N")
     parser.add_argument("--rl_device", type=_device_arg, default=None, help="policy device (default: sim_device)")
     parser.add_argument("--experiment_name", type=str, default=None, help="log folder under logs/")
@@ -125,17 +145,21 @@ def parse_args(extra: list[dict] | None = None, argv: list[str] | None = None) -
     return args
 
 
-def apply_args(args: argparse.Namespace, env_cfg, train_cfg) -> None:
+def apply_args(args: argparse.Namespace, env_cfg, train_cfg, trains: bool = True) -> None:
     """Apply the command line to the configs, in this order: the CPU sizes (where no size flag is given), the
-    flags, the --set overrides, then the number checks (ValueError naming the field)."""
+    flags, the --set overrides, then the number checks (ValueError naming the field). On the CPU one line says so,
+    with the CPU sizes taken (the iterations only where the script trains) and torch's thread count."""
     capped = fit_to_device(
         None if args.num_envs else env_cfg, None if args.max_iterations else train_cfg, args.sim_device
     )
-    if capped:
-        why = "sim_device is cpu" if torch.cuda.is_available() else "No CUDA device"
-        print(f"{why}: running on the CPU with {' and '.join(capped)}")
+    if str(args.sim_device).startswith("cpu"):
+        why = "sim_device is cpu" if torch.cuda.is_available() else "no CUDA device"
+        said = [size for size in capped if trains or "iterations" not in size] + [threads_note(args.sim_device)]
+        print(f"running on the CPU ({why}): {', '.join(said)}")
     if args.num_envs is not None:
         env_cfg.env.num_envs = args.num_envs
+    if getattr(args, "viewer_env", None) is not None:
+        env_cfg.viewer.env_id = args.viewer_env
     if args.seed is not None:
         train_cfg.seed = args.seed
     runner = train_cfg.runner
@@ -152,15 +176,16 @@ def apply_args(args: argparse.Namespace, env_cfg, train_cfg) -> None:
     check_numbers(env_cfg, train_cfg)  # a NaN scale or a negative dt fails here, before anything is built
 
 
-def configs_for(args: argparse.Namespace) -> tuple:
-    """(env_cfg, train_cfg) of args.task with the command line applied; also shows or hides warp's info lines."""
+def configs_for(args: argparse.Namespace, trains: bool = True) -> tuple:
+    """(env_cfg, train_cfg) of args.task with the command line applied (trains: the script trains, so its CPU line
+    names the iterations); also shows or hides warp's info lines."""
     import grasp_gym.envs  # noqa: F401  (registers the tasks)
     from grasp_gym.registry import task_registry
     from grasp_gym.sim import set_warp_verbose
 
     set_warp_verbose(args.verbose)
     env_cfg, train_cfg = task_registry.get_cfgs(args.task)
-    apply_args(args, env_cfg, train_cfg)
+    apply_args(args, env_cfg, train_cfg, trains)
     return env_cfg, train_cfg
 
 

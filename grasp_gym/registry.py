@@ -18,6 +18,7 @@ from rsl_rl.utils import resolve_callable
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.config.fields import fresh_copy
+from grasp_gym.cpu_threads import use_cpu_threads
 from grasp_gym.rl.run_folder import write_run_folder
 from grasp_gym.rl.runner_cfg import train_cfg_to_runner_dict
 
@@ -67,15 +68,18 @@ class TaskRegistry:
         return fresh_copy(self.env_cfgs[name]), fresh_copy(self.train_cfgs[name])
 
     def make_env(self, name: str, env_cfg=None, device: str = "cpu", headless: bool = True):
-        """The env of task name with env_cfg (default: the registered one) on device ('cpu' or 'cuda:N')."""
+        """The env of task name with env_cfg (default: the registered one) on device ('cpu' or 'cuda:N'); on the CPU
+        torch is held to one thread (grasp_gym/cpu_threads.py: more collapse when another process takes a core)."""
         task_class = self.get_task_class(name)
+        use_cpu_threads(device)
         env_cfg = self.get_cfgs(name)[0] if env_cfg is None else env_cfg
         return task_class(cfg=env_cfg, sim_device=device, headless=headless)
 
     @staticmethod
-    def make_runner(env, train_cfg, log_dir: str | None = None, device: str = "cpu"):
+    def make_runner(env, train_cfg, log_dir: str | None = None, device: str = "cpu", task: str | None = None):
         """The rsl-rl runner of train_cfg for env, on device; log_dir (a new folder) receives the configs and the
-        checkpoints, None writes nothing.
+        checkpoints, None writes nothing. task (the registered name) is saved in its checkpoints and named when one
+        of another task does not fit.
 
         With train_cfg.runner.resume, the checkpoint train_cfg.runner.resume_path is loaded before anything is
         written, so a missing, unsafe or unfitting one (CheckpointError) leaves no run folder behind."""
@@ -85,6 +89,8 @@ class TaskRegistry:
             raise ValueError("train.runner.resume is set but no checkpoint (train.runner.resume_path) is given")
         runner_class = resolve_callable(train_cfg.runner_class_name)
         runner = runner_class(env, train_cfg_to_runner_dict(train_cfg), log_dir, device=device)
+        if hasattr(runner, "task_name"):
+            runner.task_name = task
         if hasattr(runner, "add_git_repo_to_log"):
             runner.add_git_repo_to_log(GRASP_GYM_ROOT_DIR)  # the run's git diff covers our code too
         if resume_path is not None:

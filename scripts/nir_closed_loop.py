@@ -57,13 +57,13 @@ def run(args) -> int:
     out_dir = args.out or os.path.join(log_root(), "nir_closed_loop")
     path = os.path.join(out_dir, "nir_closed_loop.json")
     refuse_existing([path], args.force)
-    env_cfg, train_cfg = cli.configs_for(args)
+    env_cfg, train_cfg = cli.configs_for(args, trains=False)
     env_cfg.sim.compile_env_step = False  # a few thousand steps do not repay the compilation
     evaluation_ranges(env_cfg.domain_rand)  # a randomized task is checked on its full ranges, not its ramp
     env = task_registry.make_env(args.task, env_cfg, args.sim_device)
     results = []
     for k, checkpoint in enumerate(args.checkpoints):
-        runner = task_registry.make_runner(env, train_cfg, None, args.rl_device)
+        runner = task_registry.make_runner(env, train_cfg, None, args.rl_device, task=args.task)
         runner.load(checkpoint, load_cfg={"actor": True}, map_location=args.rl_device)
         folder = os.path.join(out_dir, f"policy_{k}")
         result = {

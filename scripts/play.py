@@ -8,7 +8,8 @@
 
 Runs are looked up in $GRASP_GYM_LOG_DIR/<experiment_name>/ (default: the repo's logs/): the run whose last
 checkpoint is newest and its highest checkpoint, unless named. The policy acts deterministically (the actor's mean
-action). Outputs go beside the checkpoint (a checkpoint in a tracked folder of the repo, such as pretrained/: under
+action). Without --headless a window shows env 0 (--viewer_env N) at real time: Space pauses, Right steps, F runs
+fast. Outputs go beside the checkpoint (a checkpoint in a tracked folder of the repo, such as pretrained/: under
 logs/play/ instead), or into --out; a file that exists is replaced only with --force.
 """
 
@@ -158,7 +159,7 @@ def play(args) -> dict | None:
     from grasp_gym.seeding import set_seed
 
     episodes_given, num_envs_given = args.episodes is not None, args.num_envs is not None
-    env_cfg, train_cfg = cli.configs_for(args)
+    env_cfg, train_cfg = cli.configs_for(args, trains=False)
     path = cli.checkpoint_to_load(args, train_cfg)
     stem = os.path.splitext(os.path.basename(path))[0] + (f"_{args.quantize}" if args.quantize else "")
     on_cpu = str(args.sim_device).startswith("cpu")
@@ -180,7 +181,7 @@ def play(args) -> dict | None:
             raise ValueError(f"--video_envs {args.video_envs} > the {env.num_envs} envs of this run")
         make_renderer(env, range(args.video_envs)).close()  # camera, size and GL fail now, not after the evaluation
     train_cfg.runner.resume = False  # play loads the checkpoint itself, into a runner that writes nothing
-    runner = task_registry.make_runner(env, train_cfg, None, args.rl_device)
+    runner = task_registry.make_runner(env, train_cfg, None, args.rl_device, task=args.task)
     print(f"[play] {args.task}: loading {path}")
     runner.load(path, map_location=str(args.rl_device))
     if args.quantize:

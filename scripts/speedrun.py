@@ -107,7 +107,7 @@ def speedrun(args) -> dict:
                 "--weights_seed needs CUDA: on the CPU one generator draws the weights and the env's noise"
             )
         torch.default_generator.manual_seed(args.weights_seed)  # the models are built on the CPU, then moved
-    runner = task_registry.make_runner(env, train_cfg, None, args.rl_device)
+    runner = task_registry.make_runner(env, train_cfg, None, args.rl_device, task=args.task)
     clock.lap("runner_build")
     warm_up_env(env)
     clock.lap("env_warm_up")

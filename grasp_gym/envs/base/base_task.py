@@ -11,7 +11,7 @@ from tensordict import TensorDict
 from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.config.base_config import public_fields
 from grasp_gym.curriculum import Curriculum
-from grasp_gym.envs.base import step_recording
+from grasp_gym.envs.base import live_view, step_recording
 from grasp_gym.envs.base.domain_rand import DomainRandomizer, per_world_fields
 from grasp_gym.envs.base.episode_stats import EpisodeStats
 from grasp_gym.envs.base.observations import ObservationBuilder
@@ -72,6 +72,7 @@ class BaseTask(TaskHooks, VecEnv):
         self.extras: dict = {}
         self.step_extras: dict = {}  # task entries of extras, device buffers written in place by the step
         self.capture_step_enabled = True  # False: step eagerly even where a recording exists (benchmarks)
+        self.final_qpos = None  # a [num_envs, nq] buffer here: each reset first copies the ending episodes' qpos
         self._step_graph = None
         self._step_outputs: dict = {}
         self._eager_steps = 0
@@ -113,6 +114,7 @@ class BaseTask(TaskHooks, VecEnv):
                 f"env.num_observations={cfg.env.num_observations} but the policy terms "
                 f"{cfg.observations.policy} make {self.num_obs} entries"
             )
+        self.viewer = None if headless else live_view.open_for(self)  # None: headless, or no display (said why)
 
     # ------------------------------------------------------------------ rsl-rl VecEnv
     def get_observations(self) -> TensorDict:
@@ -136,6 +138,8 @@ class BaseTask(TaskHooks, VecEnv):
             self._device_step()
             self._eager_steps += 1
         self._host_post_step()
+        if self.viewer is not None:
+            self.viewer = live_view.show(self, self.viewer)
         return self._observations_out(), self.rew_buf, self.reset_buf.long(), self.extras
 
     def _observations_out(self) -> TensorDict:
@@ -265,6 +269,8 @@ class BaseTask(TaskHooks, VecEnv):
             if self.domain_rand.ramping:  # before the outcome is cleared: the finished episodes move the ramp
                 self.domain_rand.advance_ramp(mask, self._episode_outcome())
             self.domain_rand.resample(mask)  # first: the reset state may depend on them (the cube's rest height)
+        if self.final_qpos is not None:  # the ending episodes' last state, for a video's last frame (record_video)
+            torch.where(mask.unsqueeze(1), self.sim.qpos, self.final_qpos, out=self.final_qpos)
         qpos, qvel, ctrl = self._sample_reset_state(mask)
         self.sim.reset_worlds(mask, qpos, qvel, ctrl)
         self.episode_length_buf.masked_fill_(mask, 0)
