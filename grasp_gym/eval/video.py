@@ -11,6 +11,8 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
+from grasp_gym.sim.markers import add_sphere
+
 # mujoco reads MUJOCO_GL once, when it is first imported: select_gl_backend() must run before that, so this
 # module imports mujoco only inside its functions.
 GL_BACKENDS = ("egl", "osmesa")  # headless ones: EGL (GPU driver or Mesa), then OSMesa (CPU, libosmesa6)
@@ -102,18 +104,7 @@ class WorldRenderer:
 
     def _add_sphere(self, pos, radius: float, rgba) -> None:
         """A sphere in the scene about to be rendered (visual only: the physics never sees it)."""
-        scene = self.renderer.scene
-        if scene.ngeom >= scene.maxgeom:
-            return
-        self.mujoco.mjv_initGeom(
-            scene.geoms[scene.ngeom],
-            self.mujoco.mjtGeom.mjGEOM_SPHERE,
-            np.array([radius, 0.0, 0.0]),
-            np.asarray(pos, dtype=np.float64),
-            np.eye(3).flatten(),
-            np.asarray(rgba, dtype=np.float32),
-        )
-        scene.ngeom += 1
+        add_sphere(self.mujoco, self.renderer.scene, pos, radius, rgba)
 
     def close(self) -> None:
         """Free the GL context."""

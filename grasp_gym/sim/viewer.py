@@ -17,6 +17,8 @@ import warnings
 
 import numpy as np
 
+from grasp_gym.sim.markers import add_sphere
+
 KEY_SPACE, KEY_RIGHT, KEY_F = 32, 262, 70  # GLFW key codes, as mujoco.viewer hands them to key_callback
 KEYS_HELP = "Space pause/resume, Right one step while paused, F real time/fast"
 
@@ -93,16 +95,7 @@ class LiveViewer:
             scene = self.handle.user_scn
             scene.ngeom = 0
             for pos, radius, rgba in markers:
-                if scene.ngeom < scene.maxgeom:
-                    self.mujoco.mjv_initGeom(
-                        scene.geoms[scene.ngeom],
-                        self.mujoco.mjtGeom.mjGEOM_SPHERE,
-                        np.array([radius, 0.0, 0.0]),
-                        np.asarray(pos, dtype=np.float64),
-                        np.eye(3).flatten(),
-                        np.asarray(rgba, dtype=np.float32),
-                    )
-                    scene.ngeom += 1
+                add_sphere(self.mujoco, scene, pos, radius, rgba)
         self.handle.sync()
         self._wait()
         return self.is_open()
