@@ -3,6 +3,7 @@
 import math
 
 from grasp_gym.envs.base.base_task_config import BaseTaskCfg, BaseTaskCfgPPO
+from grasp_gym.envs.franka.franka_base_config import FrankaBaseCfg
 
 # The paper's default actor observation (N0 = 18); "delta" is its delta observation vector.
 POLICY_TERMS = ["grip_pos", "cube_pos", "delta", "grip_yaw_rel", "grip_tilt", "finger_pos", "grip_vel"]
@@ -10,71 +11,46 @@ VANILLA_POLICY_TERMS = [t for t in POLICY_TERMS if t != "delta"]
 PRIVILEGED_TERMS = ["arm_qpos", "pad_contacts", "cube_lin_vel"]
 
 
-class FrankaGraspCfg(BaseTaskCfg):
+class FrankaGraspCfg(FrankaBaseCfg):
     """SNN + curriculum task of the paper: end-effector control, 18 observations, 500 decisions."""
 
-    class env(BaseTaskCfg.env):
+    class env(FrankaBaseCfg.env):
         num_envs = 8192
         num_observations = 18
-        num_actions = 7
         episode_length_s = 10.0  # 500 decisions at 50 Hz: the paper's T = 500
         fall_margin = 0.05  # m below the table top: the cube left the table
 
-    class sim(BaseTaskCfg.sim):
-        dt = 0.01  # s: the model is tuned stable at 5-10 ms (resources/robots/franka/README.md)
-        decimation = 2  # 50 Hz decisions; half the physics steps of dt 0.005 x 4 for the same control rate
-
-    class init_state(BaseTaskCfg.init_state):
-        joint_noise = 0.1  # rad
+    class init_state(FrankaBaseCfg.init_state):
         cube_region = {"x": [0.40, 0.65], "y": [-0.20, 0.20], "yaw": [-math.pi / 4, math.pi / 4]}
 
-    class control(BaseTaskCfg.control):
-        mode = "ee"  # "ee": dpos(3) + daxis-angle(3) + gripper(1); "joint": 7 joint deltas + 2 fingers
-        pos_scale = 0.05  # m of IK target per decision at |a| = 1 (the arm tracks ~1/3 of it per decision)
-        rot_scale = 0.10  # rad per decision at |a| = 1
-        joint_scale = 0.05  # rad per decision at |a| = 1 (joint mode)
-        ik_damping = 0.05  # damped least squares lambda
-        clip_actions = 1.0
-
-    class observations(BaseTaskCfg.observations):
+    class observations(FrankaBaseCfg.observations):
         policy = POLICY_TERMS
         critic = POLICY_TERMS + PRIVILEGED_TERMS
 
-    class normalization(BaseTaskCfg.normalization):
-        class obs_scales:
-            grip_vel = 0.5
-
+    class normalization(FrankaBaseCfg.normalization):
         minmax_bounds = {
-            "grip_pos": ([0.0, -0.6, -0.05], [0.9, 0.6, 0.9]),
+            **FrankaBaseCfg.normalization.minmax_bounds,
             "cube_pos": ([0.2, -0.45, -0.05], [0.9, 0.45, 0.5]),
             "delta": ([-0.8, -0.8, -0.9], [0.8, 0.8, 0.9]),
             "grip_yaw_rel": (-1.0, 1.0),
-            "grip_tilt": (-1.0, 1.0),
-            "finger_pos": (0.0, 0.04),
-            "grip_vel": (-2.0, 2.0),
-            "arm_qpos": (-3.1, 3.8),
             "pad_contacts": (0.0, 1.0),
             "cube_lin_vel": (-2.0, 2.0),
             "cube_size": (0.03, 0.07),  # m (the *_dr tasks' critic)
         }
 
-    class noise(BaseTaskCfg.noise):
-        add_noise = False
-
-        class noise_scales:
-            grip_pos = 0.002
+    class noise(FrankaBaseCfg.noise):
+        class noise_scales(FrankaBaseCfg.noise.noise_scales):
             cube_pos = 0.002
             delta = 0.002
 
-    class rewards(BaseTaskCfg.rewards):
-        class scales:
+    class rewards(FrankaBaseCfg.rewards):
+        class scales(FrankaBaseCfg.rewards.scales):
             prox_align = 1.0
             grip_geom = 1.0
             task = 1.0
             pose = 1.0
             pose_penalty = 1.0
             lift = 0.0
-            action_rate = 0.0
 
         # coefficients named as in the paper
         # tuned: kappa wide enough that the start (d ~ 0.5 m) still has a gradient; the grip-geometry terms,
@@ -94,7 +70,7 @@ class FrankaGraspCfg(BaseTaskCfg):
         width_tolerance = 0.008  # m, opening within cube width +- this counts as closed on the cube
         lift_height = 0.04  # m above rest for "lifted"
 
-    class success:
+    class success(FrankaBaseCfg.success):
         hold_steps = 10  # consecutive grasped decisions that make an episode a grasp success
 
     class curriculum(BaseTaskCfg.curriculum):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import torch
 
 from grasp_gym.envs.franka.franka_grasp import FrankaGrasp
+from grasp_gym.envs.franka.table_region import RegionAboveTable
 
 
 class FrankaPick(FrankaGrasp):
@@ -16,9 +17,8 @@ class FrankaPick(FrankaGrasp):
 
     def _init_buffers(self) -> None:
         super()._init_buffers()
-        n, dev, region = self.num_envs, self.device, self.cfg.init_state.goal_region
-        self.goal_low = torch.tensor([region["x"][0], region["y"][0], self.table_top + region["z"][0]], device=dev)
-        self.goal_high = torch.tensor([region["x"][1], region["y"][1], self.table_top + region["z"][1]], device=dev)
+        n, dev = self.num_envs, self.device
+        self.goal_region = RegionAboveTable(self.cfg.init_state.goal_region, self.table_top, dev)
         self.goal_pos = torch.zeros(n, 3, device=dev)
         self.pick_success = torch.zeros(n, dtype=torch.bool, device=dev)
         self.placed_static_success = torch.zeros(n, dtype=torch.bool, device=dev)
@@ -29,9 +29,7 @@ class FrankaPick(FrankaGrasp):
         self.pick_success.masked_fill_(mask, False)
         self.placed_static_success.masked_fill_(mask, False)
         self.time_to_pick.masked_fill_(mask, -1)
-        u = torch.rand(self.num_envs, 3, device=self.device)
-        sample = self.goal_low + u * (self.goal_high - self.goal_low)
-        torch.where(mask.unsqueeze(1), sample, self.goal_pos, out=self.goal_pos)  # in place: carried state
+        self.goal_region.resample(mask, self.goal_pos)
 
     def goal_distance(self) -> torch.Tensor:
         """Distance from the cube centre to the goal per env (m)."""

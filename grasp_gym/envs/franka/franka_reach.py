@@ -1,20 +1,20 @@
-"""FrankaReach: move the grip site to a random target point above the table (no grasp); the example task."""
+"""FrankaReach: move the grip site to a random target point above the table (no cube); the example task."""
 
 from __future__ import annotations
 
 import torch
 
-from grasp_gym.envs.franka.franka_grasp import FrankaGrasp
+from grasp_gym.envs.franka.franka_base import FrankaBase
+from grasp_gym.envs.franka.table_region import RegionAboveTable
 
 
-class FrankaReach(FrankaGrasp):
-    """FrankaGrasp plus a target point per env, a "target_delta" observation and a "reach" reward term."""
+class FrankaReach(FrankaBase):
+    """The Panda (FrankaBase) plus a target point per env, a "target_delta" observation and a "reach" reward."""
 
     def _init_buffers(self) -> None:
         super()._init_buffers()
-        n, dev, region = self.num_envs, self.device, self.cfg.init_state.target_region
-        self.target_low = torch.tensor([region["x"][0], region["y"][0], self.table_top + region["z"][0]], device=dev)
-        self.target_high = torch.tensor([region["x"][1], region["y"][1], self.table_top + region["z"][1]], device=dev)
+        n, dev = self.num_envs, self.device
+        self.target_region = RegionAboveTable(self.cfg.init_state.target_region, self.table_top, dev)
         self.target_pos = torch.zeros(n, 3, device=dev)
         self.reach_streak = torch.zeros(n, dtype=torch.long, device=dev)
         self.reach_success = torch.zeros(n, dtype=torch.bool, device=dev)
@@ -25,17 +25,14 @@ class FrankaReach(FrankaGrasp):
         self.reach_streak.masked_fill_(mask, 0)
         self.reach_success.masked_fill_(mask, False)
         self.time_to_reach.masked_fill_(mask, -1)
-        u = torch.rand(self.num_envs, 3, device=self.device)
-        sample = self.target_low + u * (self.target_high - self.target_low)
-        torch.where(mask.unsqueeze(1), sample, self.target_pos, out=self.target_pos)  # in place: carried state
+        self.target_region.resample(mask, self.target_pos)
 
     def _episode_outcome(self) -> dict:
-        # handed to evaluation in place of the grasp flags (always 0 here)
         return {"reach_success": self.reach_success, "time_to_reach": self.time_to_reach}
 
     def target_distance(self) -> torch.Tensor:
         """Distance from the grip site to the target point per env (m)."""
-        return torch.linalg.norm(self.target_pos - self.geo.grip_pos, dim=-1)
+        return torch.linalg.norm(self.target_pos - self.grip_pos, dim=-1)
 
     def check_termination(self) -> None:
         # success as for the grasp: within reach_tolerance for success.hold_steps consecutive decisions
@@ -48,7 +45,7 @@ class FrankaReach(FrankaGrasp):
 
     def _observation_terms(self) -> dict:
         terms = super()._observation_terms()
-        terms["target_delta"] = self.target_pos - self.geo.grip_pos
+        terms["target_delta"] = self.target_pos - self.grip_pos
         return terms
 
     def _reward_reach(self) -> torch.Tensor:

@@ -1,45 +1,35 @@
-"""Configs of the example task franka_reach_snn: the grasp task's configs with a target point instead of the cube."""
+"""Configs of the example task franka_reach_snn: the Panda's configs with a target point, no cube."""
 
-from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspCfg, FrankaGraspCfgPPO
+from grasp_gym.envs.franka.franka_base_config import FrankaBaseCfg
+from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspCfgPPO
 
 REACH_POLICY_TERMS = ["grip_pos", "target_delta", "grip_vel"]
 
 
-class FrankaReachCfg(FrankaGraspCfg):
-    """Reach a random point above the table with the grip site; the grasp reward terms are switched off."""
+class FrankaReachCfg(FrankaBaseCfg):
+    """Reach a random point above the table with the grip site."""
 
-    class env(FrankaGraspCfg.env):
+    class env(FrankaBaseCfg.env):
         num_observations = 9  # grip_pos (3) + target_delta (3) + grip_vel (3)
         episode_length_s = 4.0  # 200 decisions at 50 Hz: a reach needs no 500
 
-    class init_state(FrankaGraspCfg.init_state):
+    class init_state(FrankaBaseCfg.init_state):
         # m; x, y in the world frame, z above the table top; sampled uniformly per env at every reset
         target_region = {"x": [0.45, 0.70], "y": [-0.25, 0.25], "z": [0.10, 0.40]}
 
-    class observations(FrankaGraspCfg.observations):
+    class observations(FrankaBaseCfg.observations):
         policy = REACH_POLICY_TERMS
         critic = REACH_POLICY_TERMS + ["arm_qpos"]
 
-    class normalization(FrankaGraspCfg.normalization):
-        minmax_bounds = {**FrankaGraspCfg.normalization.minmax_bounds, "target_delta": (-0.9, 0.9)}
+    class normalization(FrankaBaseCfg.normalization):
+        minmax_bounds = {**FrankaBaseCfg.normalization.minmax_bounds, "target_delta": (-0.9, 0.9)}
 
-    class rewards(FrankaGraspCfg.rewards):
-        class scales(FrankaGraspCfg.rewards.scales):
-            prox_align = 0.0  # scale 0: the term is not computed at all
-            grip_geom = 0.0
-            task = 0.0
-            pose = 0.0
-            pose_penalty = 0.0
+    class rewards(FrankaBaseCfg.rewards):
+        class scales(FrankaBaseCfg.rewards.scales):
             reach = 1.0  # found by name: FrankaReach._reward_reach
 
         reach_kappa = 5.0  # 1/m: 0.90 at 2 cm from the target, still sloped at the start distance (~0.4 m)
         reach_tolerance = 0.02  # m: within this of the target counts as reached
-
-    class curriculum(FrankaGraspCfg.curriculum):
-        enabled = False  # its stages weight the grasp terms, which are off here
-
-        class dead_zone(FrankaGraspCfg.curriculum.dead_zone):
-            enabled = False
 
 
 class FrankaReachCfgPPO(FrankaGraspCfgPPO):

@@ -39,16 +39,16 @@ class GraspGeometry:
     lifted: torch.Tensor  # bool: grasped and the cube >= lift_height above its resting height
 
 
-def compute_geometry(sim, site_ids, finger_qadr, finger_act, cube_qadr, contacts, rew_cfg, cube_half, cube_rest_z):
-    """GraspGeometry from the simulation's current poses, contacts and finger state; cube_half and cube_rest_z
-    are per-world (n,) tensors (m)."""
+def compute_geometry(
+    sim, grip, grip_rot, site_ids, finger_qadr, finger_act, cube_qadr, contacts, rew_cfg, cube_half, cube_rest_z
+):
+    """GraspGeometry from the simulation's current poses, contacts and finger state; grip (n, 3) and grip_rot
+    (n, 3, 3) are the grip site's pose, cube_half and cube_rest_z per-world (n,) tensors (m)."""
     sx = sim.site_xpos
-    grip = sx[:, site_ids["grip_site"]]
     lf, rf = sx[:, site_ids["left_finger_site"]], sx[:, site_ids["right_finger_site"]]
     cube = sim.qpos[:, cube_qadr : cube_qadr + 3]
     cube_quat = sim.qpos[:, cube_qadr + 3 : cube_qadr + 7]
-    rot = sim.site_rotation(site_ids["grip_site"])
-    z_axis, y_axis = rot[:, :, 2], rot[:, :, 1]
+    z_axis, y_axis = grip_rot[:, :, 2], grip_rot[:, :, 1]
     mid = 0.5 * (lf + rf)
     rel = cube - grip
     d_align = torch.linalg.norm(rel[:, :2], dim=-1)

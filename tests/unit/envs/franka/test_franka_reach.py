@@ -25,10 +25,13 @@ def test_builds_with_the_listed_observations_and_only_the_reach_reward(reach_env
     env = reach_env
     assert env.obs_buf["policy"].shape == (NUM_ENVS, 9)  # grip_pos 3 + target_delta 3 + grip_vel 3
     assert env.obs_buf["critic"].shape == (NUM_ENVS, 16)  # + arm_qpos 7
-    # the grasp terms have scale 0: not discovered, not computed, not logged; no curriculum without them
+    # the Panda alone (FrankaBase): no grasp terms, no curriculum
     assert env.reward_scales == {"reach": 1.0}
     assert env.curriculum is None
     assert env.max_episode_length == 200
+    # the robot apart from the grasp task: no cube ids, no grasp geometry, no fall that ends an episode
+    assert not hasattr(env, "cube_qadr") and not hasattr(env, "geo")
+    assert not env._termination().any()
 
 
 def test_targets_lie_in_the_region_and_only_reset_envs_get_new_ones(reach_env):
@@ -48,7 +51,7 @@ def test_targets_lie_in_the_region_and_only_reset_envs_get_new_ones(reach_env):
 def test_target_delta_and_reach_reward_by_hand(reach_env):
     env = reach_env
     env.reset()
-    grip = env.geo.grip_pos.clone()
+    grip = env.grip_pos.clone()
     offset = torch.tensor([0.03, 0.04, 0.12])  # |offset| = 0.13 m (3-4-12-13)
     env.target_pos = grip + offset
     layout = {name: (a, b) for name, a, b in env.obs_builder.layout(env._observation_terms())}
@@ -72,7 +75,7 @@ def test_scripted_reach_gets_there_and_counts_as_success(reach_env):
     target = env.target_pos.clone()  # random points of the region: they must be reachable
     for _ in range(80):
         a = torch.zeros(NUM_ENVS, 7)
-        a[:, 0:3] = torch.clamp((target - env.geo.grip_pos) / env.cfg.control.pos_scale, -1.0, 1.0)
+        a[:, 0:3] = torch.clamp((target - env.grip_pos) / env.cfg.control.pos_scale, -1.0, 1.0)
         _, rew, dones, _ = env.step(a)
         assert not dones.any()
     assert torch.all(env.target_distance() < env.cfg.rewards.reach_tolerance)
