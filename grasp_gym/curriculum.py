@@ -29,7 +29,7 @@ class Curriculum:
     ):
         """Build the schedule from cfg (BaseTaskCfg.curriculum instance or None = disabled) for term_names.
 
-        switched_off: terms the task has but whose scale is 0 (e.g. --set rewards.scales.goal=0): the stages and the
+        switched_off: terms the task has but whose scale is 0 (e.g. --set rewards.goal.scale=0): the stages and the
         dead zone may name them, and those entries are skipped; a name in neither list is an error (a typo)."""
         self.term_names = list(term_names)
         known = set(self.term_names) | set(switched_off)
@@ -67,8 +67,8 @@ class Curriculum:
         self.stage_weights = torch.tensor(rows, dtype=torch.float32, device=self.device)  # [n_stages, n_terms]
         self.stage_deltas = self.stage_weights[1:] - self.stage_weights[:-1]  # [n_stages-1, n_terms]
 
-        # dead-zone parameters: one gain per term (align_gain, grasp_gain or 1.0); the distance thresholds belong to
-        # the task (its distance signal), so a task that enables the dead zone sets them
+        # dead-zone parameters: one gain per term (term_gains, 1.0 for the others); the distance thresholds belong
+        # to the task (its distance signal), so a task that enables the dead zone sets them
         if self.dz_enabled:
             missing = [k for k in ("near", "rise", "margin") if getattr(dz, k, None) is None]
             if missing:
@@ -82,12 +82,11 @@ class Curriculum:
         self.dz_hold = int(getattr(dz, "hold_steps", 0))
         gains = [1.0] * n_terms
         if self.dz_enabled:
-            for attr_terms, attr_gain in (("align_terms", "align_gain"), ("grasp_terms", "grasp_gain")):
-                for name in getattr(dz, attr_terms):
-                    if name not in known:
-                        raise ValueError(f"dead_zone.{attr_terms}: unknown reward term '{name}'")
-                    if name in self._index:
-                        gains[self._index[name]] *= float(getattr(dz, attr_gain))
+            for name, gain in getattr(dz, "term_gains", {}).items():
+                if name not in known:
+                    raise ValueError(f"dead_zone.term_gains: unknown reward term '{name}'")
+                if name in self._index:
+                    gains[self._index[name]] *= float(gain)
         self.dz_gains = torch.tensor(gains, dtype=torch.float32, device=self.device)[:, None]  # [n_terms, 1]
 
         # per-env dead-zone state (reset with the episode)

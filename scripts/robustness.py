@@ -5,7 +5,7 @@
 Each setting is one fixed world (docs/domain_randomization.md): the task's own randomization is replaced by it, the
 other parameters stay the scene's. Once a world's grasp has held for success.hold_steps decisions, the policy is
 replaced by a lift (gripper closed, hand straight up): the episode's lift flag then says whether the cube rose
-rewards.lift_height with the grasp. Writes robustness.json under $GRASP_GYM_LOG_DIR/robustness/, or --out; an
+success.lift_height with the grasp. Writes robustness.json under $GRASP_GYM_LOG_DIR/robustness/, or --out; an
 existing result is replaced only with --force.
 """
 

@@ -14,8 +14,8 @@ class ChildCfg(BaseTaskCfg):
         num_actions = 7
 
     class rewards(BaseTaskCfg.rewards):
-        class scales(BaseTaskCfg.rewards.scales):
-            task = 1.5
+        class task:
+            scale = 1.5
 
 
 class SmallPPO(BaseTaskCfgPPO):

@@ -23,8 +23,8 @@ BAD_INPUT = [
     ("play.py", ["--num_envs", "-3"], r"--num_envs: must be a positive integer, got -3"),
     ("train.py", ["--set", "env.no_such_field=1"], r"'env' has no field 'no_such_field'"),
     ("play.py", ["--set", "env.no_such_field=1"], r"'env' has no field 'no_such_field'"),
-    ("train.py", ["--set", "rewards.scales.task=nan"], r"rewards\.scales\.task = nan: config numbers must be finite"),
-    ("train.py", ["--set", "rewards.scales.task=1e999"], r"rewards\.scales\.task = inf: config numbers must be"),
+    ("train.py", ["--set", "rewards.task.scale=nan"], r"rewards\.task\.scale = nan: config numbers must be finite"),
+    ("train.py", ["--set", "rewards.task.scale=1e999"], r"rewards\.task\.scale = inf: config numbers must be"),
     ("train.py", ["--set", "sim.dt=-0.01"], r"sim\.dt = -0\.01: must be > 0 and <= 0\.1"),
     (
         "train.py",

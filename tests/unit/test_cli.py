@@ -62,13 +62,13 @@ def test_apply_args_sets_every_field_once():
         "--checkpoint",
         "20",
         "--set",
-        "rewards.scales.task=4.0",
+        "rewards.task.scale=4.0",
         "--set",
         "env.num_envs=6",
     )
     apply_args(args, env_cfg, train_cfg)
     assert env_cfg.env.num_envs == 6  # --set comes after the flags
-    assert env_cfg.rewards.scales.task == 4.0
+    assert env_cfg.rewards.task.scale == 4.0
     r = train_cfg.runner
     assert (train_cfg.seed, r.max_iterations, r.experiment_name, r.run_name) == (11, 3, "x", "r")
     assert (r.resume, r.load_run, r.checkpoint) == (True, "run_a", 20)
@@ -89,8 +89,8 @@ def test_cpu_sizes_unless_a_flag_names_them(capsys):
 
 
 def test_bad_numbers_fail_when_applied():
-    with pytest.raises(ValueError, match=r"rewards\.scales\.task = nan: config numbers must be finite"):
-        apply_args(cpu_args("--set", "rewards.scales.task=nan"), ChildCfg(), SmallPPO())
+    with pytest.raises(ValueError, match=r"rewards\.task\.scale = nan: config numbers must be finite"):
+        apply_args(cpu_args("--set", "rewards.task.scale=nan"), ChildCfg(), SmallPPO())
 
 
 def test_parse_device():

@@ -4,7 +4,7 @@ import pytest
 import torch
 
 from grasp_gym.curriculum import Curriculum
-from grasp_gym.envs.base.base_task_config import BaseTaskCfg
+from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspCfg
 
 TERMS = ["prox_align", "grip_geom", "task", "pose", "pose_penalty"]
 STAGE_I = {"prox_align": 1.0, "grip_geom": 0.2, "task": 0.1, "pose": 0.8}  # pose_penalty omitted -> 1.0
@@ -12,17 +12,15 @@ STAGE_II = {"prox_align": 0.5, "grip_geom": 1.0, "task": 1.0, "pose": 0.4, "pose
 
 
 def make_cfg(enabled=True, blend=0, dz=False, hold=50, t1=2000):
-    """A curriculum config section with hand-picked values (BaseTaskCfg's fields plus a task's thresholds)."""
-    cfg = BaseTaskCfg().curriculum
+    """A curriculum config section with hand-picked values (the grasp task's, which has a dead zone)."""
+    cfg = FrankaGraspCfg().curriculum
     cfg.enabled = enabled
     cfg.stages = [{"until_step": t1, "weights": dict(STAGE_I)}, {"until_step": None, "weights": dict(STAGE_II)}]
     cfg.blend_steps = blend
     cfg.dead_zone.enabled = dz
     cfg.dead_zone.near, cfg.dead_zone.rise, cfg.dead_zone.margin = 0.05, 0.03, 0.01
     cfg.dead_zone.hold_steps = hold
-    cfg.dead_zone.align_gain, cfg.dead_zone.grasp_gain = 1.5, 0.5
-    cfg.dead_zone.align_terms = ["prox_align", "grip_geom"]
-    cfg.dead_zone.grasp_terms = ["task", "pose"]
+    cfg.dead_zone.term_gains = {"prox_align": 1.5, "grip_geom": 1.5, "task": 0.5, "pose": 0.5}
     return cfg
 
 
@@ -222,7 +220,7 @@ def test_a_switched_off_term_may_be_named_and_is_skipped():
         {"until_step": None, "weights": {TERMS[0]: 2.0, "goal": 1.0}},
     ]
     cfg.dead_zone.enabled = True
-    cfg.dead_zone.grasp_terms = ["task", "goal"]
+    cfg.dead_zone.term_gains = {"prox_align": 1.5, "grip_geom": 1.5, "task": 0.5, "goal": 0.5}
     cur = Curriculum(cfg, TERMS, 1, "cpu", switched_off=["goal"])
     assert at_step(cur, 0)[TERMS[0]] == [0.5] and at_step(cur, 20)[TERMS[0]] == [2.0]
     assert set(at_step(cur, 20)) == set(TERMS)

@@ -23,12 +23,12 @@ def test_register_and_fresh_cfgs():
     assert reg.task_names == ["child", "inst"] and reg.get_task_class("child") is FrankaReach
     for name in reg.task_names:
         env_cfg, train_cfg = reg.get_cfgs(name)
-        env_cfg.rewards.scales.task = 99.0
+        env_cfg.rewards.task.scale = 99.0
         env_cfg.curriculum.stages.append({"until_step": 1})  # class-level list: must not leak
         env_cfg.sim.gravity[2] = 0.0
         train_cfg.runner.obs_groups["actor"].append("x")
         env2, train2 = reg.get_cfgs(name)
-        assert env2.rewards.scales.task == 1.5 and env2.curriculum.stages == []
+        assert env2.rewards.task.scale == 1.5 and env2.curriculum.stages == []
         assert env2.sim.gravity == [0.0, 0.0, -9.81] and train2.runner.obs_groups["actor"] == ["policy"]
     assert BaseTaskCfg.curriculum.stages == []
 

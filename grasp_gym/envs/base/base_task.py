@@ -9,12 +9,12 @@ from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
-from grasp_gym.config.base_config import public_fields
 from grasp_gym.curriculum import Curriculum
 from grasp_gym.envs.base import step_recording
 from grasp_gym.envs.base.domain_rand import DomainRandomizer, per_world_fields
 from grasp_gym.envs.base.episode_stats import EpisodeStats
 from grasp_gym.envs.base.observations import ObservationBuilder
+from grasp_gym.envs.base.reward_terms import bind_reward_terms
 from grasp_gym.envs.base.task_hooks import TaskHooks
 from grasp_gym.sim import WarpSim, load_mj_model
 
@@ -27,7 +27,7 @@ class BaseTask(TaskHooks, VecEnv):
 
     Subclasses implement the hooks of TaskHooks: _pre_physics_step (actions -> sim.ctrl), _compute_derived
     (geometry shared by rewards and observations), _termination, _sample_reset_state, _observation_terms and
-    _reward_<name> methods for every non-zero entry of cfg.rewards.scales.
+    _reward_<name> methods for every reward term of cfg.rewards with a non-zero scale (reward_terms.py).
 
     State carried from one step to the next is updated in place (``x.add_()``, ``torch.where(..., out=x)``): on
     CUDA the step is recorded once as CUDA graphs, which keep reading the buffers they were recorded with.
@@ -94,7 +94,7 @@ class BaseTask(TaskHooks, VecEnv):
         curriculum = cfg.curriculum
         self.curriculum = (
             Curriculum(curriculum, list(self.reward_scales), n, dev, self.switched_off_terms)
-            if curriculum.enabled or curriculum.dead_zone.enabled
+            if curriculum.enabled
             else None
         )
         self.obs_builder = ObservationBuilder(cfg, dev)
@@ -285,18 +285,8 @@ class BaseTask(TaskHooks, VecEnv):
 
     # ------------------------------------------------------------------ rewards
     def _prepare_reward_function(self) -> None:
-        """Find a _reward_<name> method for every non-zero scale (legged_gym's discovery by name)."""
-        scales = public_fields(self.cfg.rewards.scales)
-        self.reward_scales = {k: float(v) for k, v in scales.items() if v != 0}
-        self.switched_off_terms = [k for k, v in scales.items() if v == 0]
-        self.reward_functions = {}
-        for name in self.reward_scales:
-            fn = getattr(self, f"_reward_{name}", None)
-            if fn is None:
-                raise AttributeError(
-                    f"rewards.scales.{name} is non-zero but {type(self).__name__} has no _reward_{name}"
-                )
-            self.reward_functions[name] = fn
+        """Bind a _reward_<name> method, with its parameters, to every reward term of non-zero scale."""
+        self.reward_scales, self.reward_functions, self.switched_off_terms = bind_reward_terms(self, self.cfg.rewards)
 
     # ------------------------------------------------------------------ checkpoint state
     def state_dict(self) -> dict:

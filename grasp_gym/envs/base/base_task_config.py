@@ -46,25 +46,15 @@ class BaseTaskCfg(BaseConfig):
         clip_actions = 1.0
 
     class rewards:
-        class scales:
-            pass
-
+        # each reward term is a section named after it, found by name as in legged_gym: its `scale` (0 = not
+        # computed) and its parameters, the keyword arguments of the task's _reward_<name> (envs/base/reward_terms.py)
         only_positive_rewards = False
 
     class curriculum:
+        # reward-term weights over training (curriculum.py); a task may add a dead_zone section (the grasp task's)
         enabled = False
         stages = []  # [{"until_step": int | None, "weights": {term: weight}}], in order
         blend_steps = 0  # env steps of linear blending across each stage switch (0 = jump)
-
-        # the dead zone reweights terms while the task's distance signal (_curriculum_signals) drifts away from its
-        # episode minimum; a task that enables it sets the distance thresholds near, rise, margin (m) and the terms
-        class dead_zone:
-            enabled = False
-            hold_steps = 50  # env steps the dead zone lasts at most
-            align_gain = 1.5  # multiplies the alignment groups' weights inside the dead zone
-            grasp_gain = 0.5  # multiplies the grasp groups' weights inside the dead zone
-            align_terms = []  # reward terms of the alignment group
-            grasp_terms = []  # reward terms of the grasp group
 
     class domain_rand:
         # per world, resampled at each world's reset (docs/domain_randomization.md); off: the model's values

@@ -7,8 +7,8 @@ import torch
 
 class TaskHooks:
     """The hooks BaseTask calls in its step skeleton (docs/architecture.md, One env step); a task overrides those
-    it needs: _pre_physics_step, _sample_reset_state and _observation_terms always, _reward_<name> for every
-    non-zero entry of cfg.rewards.scales."""
+    it needs: _pre_physics_step, _sample_reset_state and _observation_terms always, _reward_<name>(**params) for
+    every term of cfg.rewards with a non-zero scale."""
 
     def _init_buffers(self) -> None:
         """Task buffers (ids, defaults); called before the first reset."""

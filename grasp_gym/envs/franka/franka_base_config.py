@@ -43,8 +43,8 @@ class FrankaBaseCfg(BaseTaskCfg):
             grip_pos = 0.002
 
     class rewards(BaseTaskCfg.rewards):
-        class scales(BaseTaskCfg.rewards.scales):
-            action_rate = 0.0  # FrankaBase._reward_action_rate
+        class action_rate:  # FrankaBase._reward_action_rate: -|a|^2
+            scale = 0.0
 
     class success:
         hold_steps = 10  # consecutive decisions that make an episode a success

@@ -63,7 +63,7 @@ class FrankaGrasp(FrankaBase):
             self.finger_act,
             self.cube_qadr,
             contacts,
-            self.cfg.rewards,
+            self.cfg.success,
             self.world_cube_half(),
             self.world_cube_rest_z(),
         )
@@ -139,45 +139,78 @@ class FrankaGrasp(FrankaBase):
         }
 
     # ------------------------------------------------------------------ the paper's reward terms
-    def _reward_prox_align(self) -> torch.Tensor:
+    # each takes its parameters from its section of cfg.rewards (docs/rewards.md has the paper's symbols)
+    def _reward_prox_align(
+        self,
+        *,
+        distance_weight: float,
+        distance_sharpness: float,
+        xy_alignment_weight: float,
+        xy_alignment_sharpness: float,
+        pad_midpoint_weight: float,
+        pad_midpoint_sharpness: float,
+        axis_offset_weight: float,
+        axis_offset_sharpness: float,
+    ) -> torch.Tensor:
         """alpha1(1-tanh(k1 (d+d_lf+d_rf)/3)) + alpha2(1-tanh(k2 d_align)) + alpha3(1-tanh(k3 d_mid)) + alpha4(...)."""
-        g, r = self.geo, self.cfg.rewards
-        a, k = r.alpha, r.kappa
+        g = self.geo
         return (
-            a[0] * (1 - torch.tanh(k[0] * (g.d + g.d_lf + g.d_rf) / 3.0))
-            + a[1] * (1 - torch.tanh(k[1] * g.d_align))
-            + a[2] * (1 - torch.tanh(k[2] * g.d_mid))
-            + a[3] * (1 - torch.tanh(k[3] * (g.dx + g.dy)))
+            distance_weight * (1 - torch.tanh(distance_sharpness * (g.d + g.d_lf + g.d_rf) / 3.0))
+            + xy_alignment_weight * (1 - torch.tanh(xy_alignment_sharpness * g.d_align))
+            + pad_midpoint_weight * (1 - torch.tanh(pad_midpoint_sharpness * g.d_mid))
+            + axis_offset_weight * (1 - torch.tanh(axis_offset_sharpness * (g.dx + g.dy)))
         )
 
-    def _reward_grip_geom(self) -> torch.Tensor:
+    def target_opening(self, open_width: float, close_radius: float) -> torch.Tensor:
+        """g* per env (m): open_width while approaching, the world's cube width once the pads' midpoint is within
+        close_radius of the cube centre in xy and in height."""
+        g = self.geo
+        positioned = (g.d_align < close_radius) & (torch.abs(g.z_mid - g.z_cube) < close_radius)
+        width = (2.0 * self.world_cube_half()).expand_as(g.opening)
+        return torch.where(positioned, width, torch.full_like(g.opening, open_width))
+
+    def _reward_grip_geom(
+        self,
+        *,
+        level_pads_weight: float,
+        level_pads_sharpness: float,
+        pad_height_weight: float,
+        pad_height_sharpness: float,
+        opening_weight: float,
+        opening_sharpness: float,
+        open_width: float,
+        close_radius: float,
+    ) -> torch.Tensor:
         """beta1(1-tanh(xi1|z_lf-z_rf|)) + beta2(1-tanh(xi2|z_mid-z_cube|)) + beta3 exp(-xi3|g-g*|)."""
-        g, r = self.geo, self.cfg.rewards
-        b, x = r.beta, r.xi
+        g = self.geo
+        opening_error = torch.abs(g.opening - self.target_opening(open_width, close_radius))
         return (
-            b[0] * (1 - torch.tanh(x[0] * torch.abs(g.z_lf - g.z_rf)))
-            + b[1] * (1 - torch.tanh(x[1] * torch.abs(g.z_mid - g.z_cube)))
-            + b[2] * torch.exp(-x[2] * torch.abs(g.opening - g.opening_target))
+            level_pads_weight * (1 - torch.tanh(level_pads_sharpness * torch.abs(g.z_lf - g.z_rf)))
+            + pad_height_weight * (1 - torch.tanh(pad_height_sharpness * torch.abs(g.z_mid - g.z_cube)))
+            + opening_weight * torch.exp(-opening_sharpness * opening_error)
         )
 
-    def _reward_task(self) -> torch.Tensor:
+    def _reward_task(self, *, grasp_weight: float, grasp_bonus: float) -> torch.Tensor:
         """gamma * 1_grasped * varsigma."""
-        r = self.cfg.rewards
-        return r.gamma * self.geo.grasped.float() * r.varsigma
+        return grasp_weight * self.geo.grasped.float() * grasp_bonus
 
-    def _reward_pose(self) -> torch.Tensor:
+    def _reward_pose(
+        self, *, verticality_weight: float, yaw_alignment_weight: float, yaw_alignment_sharpness: float
+    ) -> torch.Tensor:
         """delta1 |(R(q_eef) z)_z| + delta2 (1 - tanh(vartheta1 eps_xy))."""
-        g, r = self.geo, self.cfg.rewards
-        return r.delta[0] * g.nu_z + r.delta[1] * (1 - torch.tanh(r.vartheta[0] * g.eps_xy))
+        g = self.geo
+        return verticality_weight * g.nu_z + yaw_alignment_weight * (1 - torch.tanh(yaw_alignment_sharpness * g.eps_xy))
 
-    def _reward_pose_penalty(self) -> torch.Tensor:
+    def _reward_pose_penalty(
+        self, *, yaw_misalignment_weight: float, tilt_weight: float, penalty_factor: float
+    ) -> torch.Tensor:
         """-(vartheta2 eps_xy + vartheta3 (1 - nu_z)) * lambda: both parts penalize (see docs/rewards.md)."""
-        g, r = self.geo, self.cfg.rewards
-        return -(r.vartheta[1] * g.eps_xy + r.vartheta[2] * (1.0 - g.nu_z)) * r.penalty_lambda
+        g = self.geo
+        return -(yaw_misalignment_weight * g.eps_xy + tilt_weight * (1.0 - g.nu_z)) * penalty_factor
 
     def _reward_lift(self) -> torch.Tensor:
-        """Beyond the paper: cube height above rest while grasped, saturating at rewards.lift_height (m)."""
+        """Beyond the paper: cube height above rest while grasped, saturating at success.lift_height (m)."""
         g = self.geo
         rise = g.cube_pos[:, 2] - self.world_cube_rest_z()
-        height = torch.clamp(rise / self.cfg.rewards.lift_height, 0.0, 1.0)
+        height = torch.clamp(rise / self.cfg.success.lift_height, 0.0, 1.0)
         return height * g.grasped.float()

@@ -43,37 +43,59 @@ class FrankaGraspCfg(FrankaBaseCfg):
             cube_pos = 0.002
             delta = 0.002
 
+    # the paper's five terms (docs/rewards.md maps each parameter to its symbol). Tuned: the distance kernels wide
+    # enough that the start (d ~ 0.5 m) still has a gradient; the grip-geometry terms, which can be satisfied far
+    # from the cube, kept small against proximity and the task reward
     class rewards(FrankaBaseCfg.rewards):
-        class scales(FrankaBaseCfg.rewards.scales):
-            prox_align = 1.0
-            grip_geom = 1.0
-            task = 1.0
-            pose = 1.0
-            pose_penalty = 1.0
-            lift = 0.0
+        class prox_align:  # r_prox-align: four 1 - tanh(sharpness x distance) kernels
+            scale = 1.0
+            distance_weight = 1.0  # alpha1, on (d + d_lf + d_rf) / 3: grip site and both pads to the cube
+            distance_sharpness = 3.0  # kappa1, 1/m
+            xy_alignment_weight = 1.0  # alpha2, on d_align: grip site to the cube in the xy plane
+            xy_alignment_sharpness = 5.0  # kappa2, 1/m
+            pad_midpoint_weight = 2.0  # alpha3, on d_mid: the pads' midpoint to the cube, 3-D
+            pad_midpoint_sharpness = 10.0  # kappa3, 1/m
+            axis_offset_weight = 1.0  # alpha4, on dx + dy
+            axis_offset_sharpness = 5.0  # kappa4, 1/m
 
-        # coefficients named as in the paper
-        # tuned: kappa wide enough that the start (d ~ 0.5 m) still has a gradient; the grip-geometry terms,
-        # which can be satisfied far from the cube, kept small against proximity and the task reward
-        alpha = [1.0, 1.0, 2.0, 1.0]
-        kappa = [3.0, 5.0, 10.0, 5.0]
-        beta = [0.1, 0.3, 0.5]
-        xi = [50.0, 10.0, 50.0]
-        gamma = 1.0
-        varsigma = 5.0
-        delta = [0.25, 0.25]
-        vartheta = [3.0, 1.0, 1.0]
-        penalty_lambda = 0.1
-        g_open = 0.08  # m, g* while approaching (fully open)
-        close_radius = 0.02  # m, within this the target opening g* becomes the cube width
-        squeeze_margin = 0.002  # m, finger target this much narrower than the opening = squeezing
-        width_tolerance = 0.008  # m, opening within cube width +- this counts as closed on the cube
-        lift_height = 0.04  # m above rest for "lifted"
+        class grip_geom:  # r_grip-geom
+            scale = 1.0
+            level_pads_weight = 0.1  # beta1, on |z_lf - z_rf|
+            level_pads_sharpness = 50.0  # xi1, 1/m
+            pad_height_weight = 0.3  # beta2, on |z_mid - z_cube|
+            pad_height_sharpness = 10.0  # xi2, 1/m
+            opening_weight = 0.5  # beta3, exp(-xi3 |g - g*|)
+            opening_sharpness = 50.0  # xi3, 1/m
+            open_width = 0.08  # m, the target opening g* while approaching (fully open)
+            close_radius = 0.02  # m: with the pads' midpoint this close to the cube (xy and height), g* = cube width
+
+        class task:  # r_task = gamma x 1_grasped x varsigma
+            scale = 1.0
+            grasp_weight = 1.0  # gamma (the curriculum's weight gamma(t) comes on top)
+            grasp_bonus = 5.0  # varsigma, the reward of one grasped decision
+
+        class pose:  # r_pose
+            scale = 1.0
+            verticality_weight = 0.25  # delta1, on nu_z = |(R z)_z|
+            yaw_alignment_weight = 0.25  # delta2, on 1 - tanh(vartheta1 eps_xy)
+            yaw_alignment_sharpness = 3.0  # vartheta1
+
+        class pose_penalty:  # p_pose = -(vartheta2 eps_xy + vartheta3 (1 - nu_z)) lambda
+            scale = 1.0
+            yaw_misalignment_weight = 1.0  # vartheta2
+            tilt_weight = 1.0  # vartheta3
+            penalty_factor = 0.1  # lambda
+
+        class lift:  # beyond the paper: the cube's rise while grasped, saturating at success.lift_height
+            scale = 0.0
 
     class success(FrankaBaseCfg.success):
-        hold_steps = 10  # consecutive grasped decisions that make an episode a grasp success
+        # grasped: both pads touch the cube, the fingers squeeze and the opening is near the cube's width
+        squeeze_margin = 0.002  # m, finger target this much narrower than the opening = squeezing
+        width_tolerance = 0.008  # m, opening within cube width +- this counts as closed on the cube
+        lift_height = 0.04  # m above rest for "lifted" (a lift success; the lift term saturates there)
 
-    class curriculum(BaseTaskCfg.curriculum):
+    class curriculum(FrankaBaseCfg.curriculum):
         enabled = True
         stages = [
             {"until_step": 2000, "weights": {"prox_align": 1.0, "grip_geom": 0.3, "task": 0.5, "pose": 1.0}},
@@ -81,13 +103,15 @@ class FrankaGraspCfg(FrankaBaseCfg):
         ]
         blend_steps = 0
 
-        class dead_zone(BaseTaskCfg.curriculum.dead_zone):
+        # the paper's dead zone: while d_mid drifts away from its episode minimum, the alignment terms weigh more
+        # and the grasp terms less (docs/curriculum.md)
+        class dead_zone:
             enabled = True
+            hold_steps = 50  # env steps the dead zone lasts at most
             near = 0.05  # m: the episode's minimum d_mid must go below this first
             rise = 0.03  # m: d_mid rising more than this above the minimum enters the dead zone
             margin = 0.01  # m: leaving early once d_mid < minimum + margin
-            align_terms = ["prox_align", "grip_geom"]
-            grasp_terms = ["task", "pose"]
+            term_gains = {"prox_align": 1.5, "grip_geom": 1.5, "task": 0.5, "pose": 0.5}  # weight x gain inside
 
 
 class FrankaGraspCfgPPO(BaseTaskCfgPPO):
@@ -173,8 +197,8 @@ class FrankaLiftCfg(FrankaGraspCfg):
     """Beyond the paper: the same task with a lift term, success = lifted."""
 
     class rewards(FrankaGraspCfg.rewards):
-        class scales(FrankaGraspCfg.rewards.scales):
-            lift = 2.0
+        class lift(FrankaGraspCfg.rewards.lift):
+            scale = 2.0
 
 
 class FrankaLiftCfgPPO(FrankaGraspCfgPPO):

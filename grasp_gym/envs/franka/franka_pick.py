@@ -11,9 +11,9 @@ from grasp_gym.envs.franka.table_region import RegionAboveTable
 class FrankaPick(FrankaGrasp):
     """FrankaGrasp plus a goal per env, "goal_delta" / "goal_pos" observations and a goal-tracking reward.
 
-    Pick success: the cube centre within rewards.goal_tolerance of the goal while the grasp has held for
+    Pick success: the cube centre within success.goal_tolerance of the goal while the grasp has held for
     success.hold_steps decisions; "placed and static" also needs every arm joint slower than
-    rewards.static_joint_speed (ManiSkill3's is_robot_static)."""
+    success.static_joint_speed (ManiSkill3's is_robot_static)."""
 
     def _init_buffers(self) -> None:
         super()._init_buffers()
@@ -37,14 +37,13 @@ class FrankaPick(FrankaGrasp):
 
     def check_termination(self) -> None:
         super().check_termination()  # the grasp streak of this decision first
-        placed = (self.goal_distance() < self.cfg.rewards.goal_tolerance) & (
-            self.grasp_streak >= self.cfg.success.hold_steps
-        )
+        success = self.cfg.success
+        placed = (self.goal_distance() < success.goal_tolerance) & (self.grasp_streak >= success.hold_steps)
         arm_speed = self.sim.qvel[:, self.arm_vadr].abs().amax(dim=-1)
         newly = placed & ~self.pick_success
         torch.where(newly, self.episode_length_buf, self.time_to_pick, out=self.time_to_pick)
         self.pick_success |= placed
-        self.placed_static_success |= placed & (arm_speed < self.cfg.rewards.static_joint_speed)
+        self.placed_static_success |= placed & (arm_speed < success.static_joint_speed)
 
     def _episode_outcome(self) -> dict:
         return {
@@ -60,9 +59,9 @@ class FrankaPick(FrankaGrasp):
         terms["goal_pos"] = self.goal_pos
         return terms
 
-    def _reward_goal(self) -> torch.Tensor:
-        """grasped x (1 - tanh(goal_kappa * |goal - cube|)): 1 with the held cube at the goal (m)."""
-        return (1.0 - torch.tanh(self.cfg.rewards.goal_kappa * self.goal_distance())) * self.geo.grasped.float()
+    def _reward_goal(self, sharpness: float) -> torch.Tensor:
+        """grasped x (1 - tanh(sharpness * |goal - cube|)): 1 with the held cube at the goal (m)."""
+        return (1.0 - torch.tanh(sharpness * self.goal_distance())) * self.geo.grasped.float()
 
     def _episode_metric_names(self) -> list:
         return super()._episode_metric_names() + ["Success/pick", "Success/placed_static"]

@@ -31,11 +31,14 @@ class FrankaPickCfg(FrankaGraspCfg):
         }
 
     class rewards(FrankaGraspCfg.rewards):
-        class scales(FrankaGraspCfg.rewards.scales):
-            lift = 2.0  # grasped x the cube's rise, saturating at lift_height
-            goal = 4.0  # grasped x (1 - tanh(goal_kappa * |goal - cube|))
+        class lift(FrankaGraspCfg.rewards.lift):  # grasped x the cube's rise, saturating at success.lift_height
+            scale = 2.0
 
-        goal_kappa = 5.0  # 1/m, ManiSkill3 PickCube's place reward: 0.88 of its maximum at 2.5 cm
+        class goal:  # grasped x (1 - tanh(sharpness x |goal - cube|))
+            scale = 4.0
+            sharpness = 5.0  # 1/m, ManiSkill3 PickCube's place reward: 0.88 of its maximum at 2.5 cm
+
+    class success(FrankaGraspCfg.success):
         goal_tolerance = 0.025  # m: the cube centre within this of the goal counts as placed (ManiSkill3)
         static_joint_speed = 0.2  # rad/s: every arm joint slower than this counts as the arm at rest (ManiSkill3)
 

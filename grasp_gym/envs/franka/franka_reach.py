@@ -36,7 +36,7 @@ class FrankaReach(FrankaBase):
 
     def check_termination(self) -> None:
         # success as for the grasp: within reach_tolerance for success.hold_steps consecutive decisions
-        near = self.target_distance() < self.cfg.rewards.reach_tolerance
+        near = self.target_distance() < self.cfg.success.reach_tolerance
         self.reach_streak.add_(1).mul_(near)  # carried state in place (a recorded step graph reads the buffers)
         newly = (self.reach_streak >= self.cfg.success.hold_steps) & ~self.reach_success
         torch.where(newly, self.episode_length_buf, self.time_to_reach, out=self.time_to_reach)
@@ -48,9 +48,9 @@ class FrankaReach(FrankaBase):
         terms["target_delta"] = self.target_pos - self.grip_pos
         return terms
 
-    def _reward_reach(self) -> torch.Tensor:
-        """1 - tanh(reach_kappa * d_target): 1 at the target, falling towards 0 with the distance (m)."""
-        return 1.0 - torch.tanh(self.cfg.rewards.reach_kappa * self.target_distance())
+    def _reward_reach(self, sharpness: float) -> torch.Tensor:
+        """1 - tanh(sharpness * d_target): 1 at the target, falling towards 0 with the distance (m)."""
+        return 1.0 - torch.tanh(sharpness * self.target_distance())
 
     def _episode_metric_names(self) -> list:
         return super()._episode_metric_names() + ["Success/reach"]

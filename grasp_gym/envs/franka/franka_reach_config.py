@@ -25,10 +25,11 @@ class FrankaReachCfg(FrankaBaseCfg):
         minmax_bounds = {**FrankaBaseCfg.normalization.minmax_bounds, "target_delta": (-0.9, 0.9)}
 
     class rewards(FrankaBaseCfg.rewards):
-        class scales(FrankaBaseCfg.rewards.scales):
-            reach = 1.0  # found by name: FrankaReach._reward_reach
+        class reach:  # found by name: FrankaReach._reward_reach(sharpness)
+            scale = 1.0
+            sharpness = 5.0  # 1/m: 0.90 at 2 cm from the target, still sloped at the start distance (~0.4 m)
 
-        reach_kappa = 5.0  # 1/m: 0.90 at 2 cm from the target, still sloped at the start distance (~0.4 m)
+    class success(FrankaBaseCfg.success):
         reach_tolerance = 0.02  # m: within this of the target counts as reached
 
 

@@ -28,7 +28,6 @@ class GraspGeometry:
     z_mid: torch.Tensor  # height of the pads' midpoint
     z_cube: torch.Tensor
     opening: torch.Tensor  # g: finger opening (sum of both finger joints), m
-    opening_target: torch.Tensor  # g*: open wide while approaching, cube width once positioned
     yaw_rel: torch.Tensor  # gripper closing axis yaw minus cube yaw, rad
     eps_xy: torch.Tensor  # planar (yaw) misalignment |sin 2 yaw_rel| in [0, 1], 0 when the pads face cube faces
     nu_z: torch.Tensor  # verticality |(R z)_z| in [0, 1]
@@ -40,10 +39,11 @@ class GraspGeometry:
 
 
 def compute_geometry(
-    sim, grip, grip_rot, site_ids, finger_qadr, finger_act, cube_qadr, contacts, rew_cfg, cube_half, cube_rest_z
+    sim, grip, grip_rot, site_ids, finger_qadr, finger_act, cube_qadr, contacts, success, cube_half, cube_rest_z
 ):
     """GraspGeometry from the simulation's current poses, contacts and finger state; grip (n, 3) and grip_rot
-    (n, 3, 3) are the grip site's pose, cube_half and cube_rest_z per-world (n,) tensors (m)."""
+    (n, 3, 3) are the grip site's pose, cube_half and cube_rest_z per-world (n,) tensors (m); success holds the
+    thresholds of "closed" and "lifted" (squeeze_margin, width_tolerance, lift_height)."""
     sx = sim.site_xpos
     lf, rf = sx[:, site_ids["left_finger_site"]], sx[:, site_ids["right_finger_site"]]
     cube = sim.qpos[:, cube_qadr : cube_qadr + 3]
@@ -54,11 +54,9 @@ def compute_geometry(
     d_align = torch.linalg.norm(rel[:, :2], dim=-1)
     opening = sim.qpos[:, finger_qadr].sum(dim=-1)
     width = (2.0 * cube_half).expand_as(opening)
-    positioned = (d_align < rew_cfg.close_radius) & (torch.abs(mid[:, 2] - cube[:, 2]) < rew_cfg.close_radius)
-    opening_target = torch.where(positioned, width, torch.full_like(opening, rew_cfg.g_open))
     yaw_rel = wrap_to_pi(torch.atan2(y_axis[:, 1], y_axis[:, 0]) - yaw_from_quat(cube_quat))
-    squeeze = sim.ctrl[:, finger_act].sum(dim=-1) < opening - rew_cfg.squeeze_margin
-    closed = squeeze & (opening < width + rew_cfg.width_tolerance) & (opening > width - rew_cfg.width_tolerance)
+    squeeze = sim.ctrl[:, finger_act].sum(dim=-1) < opening - success.squeeze_margin
+    closed = squeeze & (opening < width + success.width_tolerance) & (opening > width - success.width_tolerance)
     left, right = contacts
     grasped = left & right & closed
     return GraspGeometry(
@@ -77,7 +75,6 @@ def compute_geometry(
         z_mid=mid[:, 2],
         z_cube=cube[:, 2],
         opening=opening,
-        opening_target=opening_target,
         yaw_rel=yaw_rel,
         eps_xy=torch.abs(torch.sin(2.0 * yaw_rel)),
         nu_z=torch.abs(z_axis[:, 2]),
@@ -85,5 +82,5 @@ def compute_geometry(
         right_contact=right,
         closed=closed,
         grasped=grasped,
-        lifted=grasped & (cube[:, 2] - cube_rest_z >= rew_cfg.lift_height),
+        lifted=grasped & (cube[:, 2] - cube_rest_z >= success.lift_height),
     )

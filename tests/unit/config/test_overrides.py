@@ -13,7 +13,7 @@ def test_set_overrides_env_and_train():
         env_cfg,
         train_cfg,
         [
-            "rewards.scales.task=2",
+            "rewards.task.scale=2",
             "sim.decimation=8",
             "sim.integrator=euler",
             "sim.use_cuda_graph=false",
@@ -28,7 +28,7 @@ def test_set_overrides_env_and_train():
         ],
     )
     assert env_cfg.sim.compile_env_step is True
-    assert env_cfg.rewards.scales.task == 2.0 and isinstance(env_cfg.rewards.scales.task, float)
+    assert env_cfg.rewards.task.scale == 2.0 and isinstance(env_cfg.rewards.task.scale, float)
     assert env_cfg.sim.decimation == 8 and env_cfg.sim.integrator == "euler"
     assert env_cfg.sim.use_cuda_graph is False
     assert env_cfg.curriculum.stages == [{"until_step": 10, "weights": {"task": 1.0}}]
@@ -43,7 +43,7 @@ def test_set_overrides_env_and_train():
 @pytest.mark.parametrize(
     "item, pattern",
     [
-        ("rewards.scales.tsak=1.0", r"'rewards\.scales' has no field 'tsak'; valid fields: task"),
+        ("rewards.task.sclae=1.0", r"'rewards\.task' has no field 'sclae'; valid fields: scale"),
         ("simm.dt=0.01", r"unknown config path 'simm\.dt'.*valid fields: .*sim"),
         ("train.algorithm.lr=1e-3", r"'train\.algorithm' has no field 'lr'.*learning_rate"),
         ("sim.decimation=4.5", r"'sim\.decimation': expected int, got float"),

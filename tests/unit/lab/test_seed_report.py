@@ -79,7 +79,7 @@ def test_the_speedruns_commit_wins_over_the_checkouts(tmp_path):
     [
         ({"card": "NVIDIA H100 80GB HBM3"}, "differ in card: 'NVIDIA H200'"),
         ({"task": "franka_grasp_ann"}, "differ in task"),
-        ({"overrides": ["rewards.scales.task=2.0"]}, "differ in overrides"),
+        ({"overrides": ["rewards.task.scale=2.0"]}, "differ in overrides"),
         ({"num_envs": 1024}, "differ in num_envs"),
         ({"seed": 1}, r"a seed appears twice: \[1, 1\]"),
     ],

@@ -98,7 +98,7 @@ def test_the_grasp_definition_and_observation_use_each_worlds_cube(dr_env):
     env.sim.ctrl[:, env.finger_act] = 0.0
     env._compute_derived()
     assert env.geo.closed.tolist() == [True, False, True, False]
-    assert env.geo.opening_target.max() <= 0.08  # g_open or the world's width, never another world's
+    assert env.target_opening(0.08, 0.02).max() <= 0.08  # open_width or the world's width, never another world's
 
 
 def test_only_resetting_worlds_get_new_values_and_rest_heights(dr_env):

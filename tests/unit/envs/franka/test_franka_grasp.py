@@ -18,48 +18,62 @@ def _geometry_with(env, **fields):
     return dataclasses.replace(env.geo, **values)
 
 
-@pytest.fixture
-def coeffs(grasp_env, monkeypatch):
-    """Round coefficients so the expected rewards can be written down by hand."""
+# round parameters of each term, so the expected rewards can be written down by hand
+PROX_ALIGN = dict(
+    distance_weight=1.0,
+    distance_sharpness=10.0,
+    xy_alignment_weight=0.5,
+    xy_alignment_sharpness=20.0,
+    pad_midpoint_weight=1.0,
+    pad_midpoint_sharpness=10.0,
+    axis_offset_weight=0.5,
+    axis_offset_sharpness=20.0,
+)
+GRIP_GEOM = dict(
+    level_pads_weight=1.0,
+    level_pads_sharpness=50.0,
+    pad_height_weight=1.0,
+    pad_height_sharpness=20.0,
+    opening_weight=1.0,
+    opening_sharpness=50.0,
+    open_width=0.05,  # g* while not positioned: the pads are 5 cm above the cube centre below
+    close_radius=0.02,
+)
+POSE = dict(verticality_weight=1.0, yaw_alignment_weight=1.0, yaw_alignment_sharpness=5.0)
+POSE_PENALTY = dict(yaw_misalignment_weight=1.0, tilt_weight=2.0, penalty_factor=0.5)
+
+
+def test_every_term_takes_the_parameters_of_its_section(grasp_env):
     r = grasp_env.cfg.rewards
-    for name, value in dict(
-        alpha=[1.0, 0.5, 1.0, 0.5],
-        kappa=[10.0, 20.0, 10.0, 20.0],
-        beta=[1.0, 1.0, 1.0],
-        xi=[50.0, 20.0, 50.0],
-        gamma=1.0,
-        varsigma=5.0,
-        delta=[1.0, 1.0],
-        vartheta=[5.0, 1.0, 2.0],
-        penalty_lambda=0.5,
-    ).items():
-        monkeypatch.setattr(r, name, value)
-    return r
+    assert r.prox_align.distance_sharpness == 3.0 and r.task.grasp_bonus == 5.0  # the paper task's kappa1, varsigma
+    for name, bound in grasp_env.reward_functions.items():
+        section = {k: v for k, v in vars(type(getattr(r, name))).items() if not k.startswith("_") and k != "scale"}
+        assert getattr(bound, "keywords", {}) == section, name
 
 
-def test_prox_align_by_hand(grasp_env, coeffs):
+def test_prox_align_by_hand(grasp_env):
     env = grasp_env
     env.geo = _geometry_with(env, d=0.1, d_lf=0.1, d_rf=0.1, d_align=0.05, d_mid=0.1, dx=0.02, dy=0.03)
     # 1-tanh(1) = 0.2384058 for every part: 1.0 + 0.5 + 1.0 + 0.5 of it
-    assert torch.allclose(env._reward_prox_align(), torch.full((8,), 3.0 * 0.2384058), atol=1e-6)
+    assert torch.allclose(env._reward_prox_align(**PROX_ALIGN), torch.full((8,), 3.0 * 0.2384058), atol=1e-6)
 
 
-def test_grip_geom_by_hand(grasp_env, coeffs):
+def test_grip_geom_by_hand(grasp_env):
     env = grasp_env
-    env.geo = _geometry_with(env, z_lf=0.03, z_rf=0.02, z_mid=0.075, z_cube=0.025, opening=0.07, opening_target=0.05)
+    env.geo = _geometry_with(env, z_lf=0.03, z_rf=0.02, z_mid=0.075, z_cube=0.025, opening=0.07)
     # (1 - tanh(50*0.01)) + (1 - tanh(20*0.05)) + exp(-50*0.02) = 0.5378828 + 0.2384058 + 0.3678794
-    assert torch.allclose(env._reward_grip_geom(), torch.full((8,), 1.1441680), atol=1e-6)
+    assert torch.allclose(env._reward_grip_geom(**GRIP_GEOM), torch.full((8,), 1.1441680), atol=1e-6)
 
 
-def test_task_pose_and_penalty_by_hand(grasp_env, coeffs):
+def test_task_pose_and_penalty_by_hand(grasp_env):
     env = grasp_env
     grasped = torch.tensor([True, False] * 4)
     env.geo = _geometry_with(env, grasped=grasped, nu_z=0.8, eps_xy=0.2)
-    assert torch.equal(env._reward_task(), torch.where(grasped, 5.0, 0.0))  # gamma * varsigma
+    assert torch.equal(env._reward_task(grasp_weight=1.0, grasp_bonus=5.0), torch.where(grasped, 5.0, 0.0))
     # 1.0 * 0.8 + 1.0 * (1 - tanh(5 * 0.2))
-    assert torch.allclose(env._reward_pose(), torch.full((8,), 1.0384058), atol=1e-6)
+    assert torch.allclose(env._reward_pose(**POSE), torch.full((8,), 1.0384058), atol=1e-6)
     # -(1.0 * 0.2 + 2.0 * (1 - 0.8)) * 0.5: both parts penalize
-    assert torch.allclose(env._reward_pose_penalty(), torch.full((8,), -0.3), atol=1e-6)
+    assert torch.allclose(env._reward_pose_penalty(**POSE_PENALTY), torch.full((8,), -0.3), atol=1e-6)
 
 
 def test_delta_observation_is_cube_minus_grip_site(grasp_env):

@@ -47,10 +47,10 @@ def test_goal_observation_and_reward_by_hand(pick_env):
     expected = torch.tensor([0.06, 0.0, 0.08]).expand(NUM_ENVS, 3)
     assert torch.allclose(env.compute_observations()["policy"][:, a:b], expected, atol=1e-6)
     assert torch.allclose(env.goal_distance(), torch.full((NUM_ENVS,), 0.1), atol=1e-6)
-    assert torch.all(env._reward_goal() == 0.0)  # nothing is grasped at the start: the term is off
+    assert torch.all(env.reward_functions["goal"]() == 0.0)  # nothing is grasped at the start: the term is off
     env.geo = dataclasses.replace(env.geo, grasped=torch.ones(NUM_ENVS, dtype=torch.bool))  # as if held:
-    # 1 - tanh(goal_kappa x 0.1) = 1 - tanh(0.5)
-    assert torch.allclose(env._reward_goal(), torch.full((NUM_ENVS,), 1.0 - math.tanh(0.5)), atol=1e-6)
+    # 1 - tanh(rewards.goal.sharpness x 0.1) = 1 - tanh(0.5)
+    assert torch.allclose(env.reward_functions["goal"](), torch.full((NUM_ENVS,), 1.0 - math.tanh(0.5)), atol=1e-6)
     env.reset()
 
 
@@ -68,7 +68,7 @@ def test_success_needs_the_cube_held_within_the_tolerance_of_the_goal(pick_env, 
     assert not env.pick_success.any()  # held, but 4 cm from the goal: no success
     for _ in range(40):
         env.step(ee_action_towards(env, env.goal_pos, -1.0))  # the held cube sits at the grip site
-    assert torch.all(env.goal_distance() < env.cfg.rewards.goal_tolerance)
+    assert torch.all(env.goal_distance() < env.cfg.success.goal_tolerance)
     assert env.pick_success.all() and torch.all(env.time_to_pick > 195)
     env.reset()  # the outcome reaches the evaluation before the reset clears it
     assert env.extras["final"]["pick_success"].all() and not env.pick_success.any()

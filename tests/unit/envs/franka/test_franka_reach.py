@@ -57,14 +57,14 @@ def test_target_delta_and_reach_reward_by_hand(reach_env):
     layout = {name: (a, b) for name, a, b in env.obs_builder.layout(env._observation_terms())}
     a, b = layout["target_delta"]
     assert torch.allclose(env.compute_observations()["policy"][:, a:b], offset.expand(NUM_ENVS, 3), atol=1e-6)
-    # 1 - tanh(reach_kappa * d) = 1 - tanh(5 * 0.13) = 1 - 0.5716700
+    # 1 - tanh(rewards.reach.sharpness * d) = 1 - tanh(5 * 0.13) = 1 - 0.5716700
     expected = torch.full((NUM_ENVS,), 0.4283300)
-    assert torch.allclose(env._reward_reach(), expected, atol=1e-6)
+    assert torch.allclose(env.reward_functions["reach"](), expected, atol=1e-6)
     with torch.inference_mode():
         env.compute_reward()  # the total: the only non-zero term, scale 1, no curriculum weight
     assert torch.allclose(env.rew_buf, expected, atol=1e-6)
     env.target_pos = grip.clone()
-    assert torch.allclose(env._reward_reach(), torch.ones(NUM_ENVS))
+    assert torch.allclose(env.reward_functions["reach"](), torch.ones(NUM_ENVS))
     env.reset()
 
 
@@ -78,7 +78,7 @@ def test_scripted_reach_gets_there_and_counts_as_success(reach_env):
         a[:, 0:3] = torch.clamp((target - env.grip_pos) / env.cfg.control.pos_scale, -1.0, 1.0)
         _, rew, dones, _ = env.step(a)
         assert not dones.any()
-    assert torch.all(env.target_distance() < env.cfg.rewards.reach_tolerance)
+    assert torch.all(env.target_distance() < env.cfg.success.reach_tolerance)
     assert torch.all(rew > 0.9)
     assert env.reach_success.all()
     assert torch.all((env.time_to_reach >= env.cfg.success.hold_steps) & (env.time_to_reach < 80))
