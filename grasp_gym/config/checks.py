@@ -43,8 +43,8 @@ RANGES = {
     "train.algorithm.max_grad_norm": [(">", 0)],
     "train.algorithm.desired_kl": [(">", 0)],
     "train.actor.distribution_cfg.init_std": [(">", 0)],
-    "train.actor.snn_timesteps": [(">=", 1)],
-    "train.critic.snn_timesteps": [(">=", 1)],
+    "train.actor.snn.timesteps": [(">=", 1)],
+    "train.critic.snn.timesteps": [(">=", 1)],
 }
 _COMPARE = {">": operator.gt, ">=": operator.ge, "<": operator.lt, "<=": operator.le}
 

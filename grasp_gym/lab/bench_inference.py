@@ -39,11 +39,12 @@ def benchmark_forward(
 ) -> float:
     """Median ms per inference forward of the network (normalizer + SNN/MLP).
 
-    model_or_kwargs: an MLPModel/SpikingModel, a SpikingNetwork, or a dict of SpikingNetwork kwargs (defaults
-    N0=18, N2=7, N1=256, T=8)."""
+    model_or_kwargs: an MLPModel/SpikingModel, a SpikingNetwork, or a dict of input_dim, output_dim, hidden_dim
+    (defaults N0=18, N2=7, N1=256) and SnnCfg settings (default T=8)."""
     if model_or_kwargs is None or isinstance(model_or_kwargs, dict):
-        kwargs = {"input_dim": 18, "output_dim": 7, "hidden_dim": 256, "timesteps": 8, **(model_or_kwargs or {})}
-        model_or_kwargs = SpikingNetwork(**kwargs)
+        snn = {"timesteps": 8, **(model_or_kwargs or {})}
+        dims = [snn.pop(name, default) for name, default in (("input_dim", 18), ("output_dim", 7), ("hidden_dim", 256))]
+        model_or_kwargs = SpikingNetwork(*dims, snn=snn)
     model = model_or_kwargs.to(device)
     if isinstance(model, MLPModel):
         input_dim = model.obs_dim

@@ -13,10 +13,9 @@ from functools import reduce
 import torch
 import torch.nn as nn
 
-from grasp_gym.modules.encoders import ENCODERS, LatencyEncoder
+from grasp_gym.modules.encoders import LatencyEncoder
 from grasp_gym.modules.neurons import LIFNeurons, NLIFNeurons
-
-READOUTS = ("mean", "last")
+from grasp_gym.modules.snn_config import snn_settings
 
 
 class SpikingNetwork(nn.Module):
@@ -27,48 +26,36 @@ class SpikingNetwork(nn.Module):
         input_dim: int,
         output_dim: int | tuple[int, ...] | list[int],
         hidden_dim: int = 256,
-        timesteps: int = 8,
-        lam: float = 0.5,
-        resistance: float = 1.0,
-        v_threshold: float = 1.0,
-        reset: str = "hard",
-        readout: str = "mean",
-        surrogate: str = "atan",
-        surrogate_slope: float = 2.0,
-        encoder: str = "direct",
-        encoder_low=-3.0,
-        encoder_high=3.0,
-        input_gain: float = 2.0,
-        compile: bool | str = "auto",
+        snn=None,
     ) -> None:
-        """Build the layers; input_gain sets std(W_in x) on unit-variance inputs (healthy initial spike rate)."""
+        """Build the layers from snn, the settings of SnnCfg (None, a dict or a config section; SnnCfg's defaults for
+        what it leaves out); input_gain sets std(W_in x) on unit-variance inputs (healthy initial spike rate)."""
         super().__init__()
-        if readout not in READOUTS:
-            raise ValueError(f"Unknown readout '{readout}', expected one of {READOUTS}.")
-        if encoder not in ENCODERS:
-            raise ValueError(f"Unknown encoder '{encoder}', expected one of {ENCODERS}.")
-        if compile not in ("auto", True, False):
-            raise ValueError(f"compile must be 'auto', True or False, got {compile!r}.")
+        cfg = snn_settings(snn)
         self.input_dim = int(input_dim)
         self.hidden_dim = int(hidden_dim)
-        self.timesteps = int(timesteps)
-        self.mean_readout = readout == "mean"
-        self.use_lcc = encoder == "lcc"
-        self.compile_mode = compile
+        self.timesteps = int(cfg.timesteps)
+        self.mean_readout = cfg.readout == "mean"
+        self.use_lcc = cfg.encoder == "lcc"
+        self.compile_mode = cfg.compile
         # Same convention as rsl-rl's MLP: a list/tuple output_dim is flattened, then unflattened
         if isinstance(output_dim, int):
             flat_out, self.output_reshape = output_dim, nn.Identity()
         else:
             flat_out = reduce(lambda a, b: a * b, output_dim)
             self.output_reshape = nn.Unflatten(-1, tuple(output_dim))
-        self.encoder = LatencyEncoder(input_dim, timesteps, encoder_low, encoder_high) if self.use_lcc else None
+        self.encoder = (
+            LatencyEncoder(input_dim, self.timesteps, cfg.encoder_low, cfg.encoder_high) if self.use_lcc else None
+        )
         self.fc_in = nn.Linear(input_dim, hidden_dim)
-        self.lif = LIFNeurons(timesteps, lam, resistance, v_threshold, reset, surrogate, surrogate_slope)
+        self.lif = LIFNeurons(
+            self.timesteps, cfg.lam, cfg.resistance, cfg.v_threshold, cfg.reset, cfg.surrogate, cfg.surrogate_slope
+        )
         self.fc_out = nn.Linear(hidden_dim, flat_out)
-        self.nlif = NLIFNeurons(lam, resistance)
+        self.nlif = NLIFNeurons(cfg.lam, cfg.resistance)
         # LCC inputs are {0,1} spikes (one per T steps), not unit-variance currents: scale the gain accordingly
         fan_scale = math.sqrt(self.timesteps) if self.use_lcc else 1.0
-        nn.init.normal_(self.fc_in.weight, std=input_gain * fan_scale / math.sqrt(input_dim))
+        nn.init.normal_(self.fc_in.weight, std=cfg.input_gain * fan_scale / math.sqrt(input_dim))
         nn.init.zeros_(self.fc_in.bias)
         self._compiled = None
 

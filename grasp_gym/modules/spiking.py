@@ -1,9 +1,10 @@
 """SpikingModel: the fully spiking actor / critic for rsl-rl-lib 5 (an MLPModel whose MLP is a LIF → N-LIF SNN).
 
 Build it through rsl-rl's config dicts, e.g. ``{"class_name": "grasp_gym.modules.spiking:SpikingModel",
-"hidden_dims": [256], "snn_timesteps": 8, ...}`` for both "actor" (with a distribution_cfg) and "critic".
-It is the spiking counterpart of the old rsl-rl ``ActorCritic``: rsl-rl 5 builds actor and critic as separate
-models, so "spiking actor-critic" = one SpikingModel for each. See docs/spiking.md.
+"hidden_dims": [256], "snn": {"timesteps": 8, ...}, ...}`` for both "actor" (with a distribution_cfg) and "critic";
+``snn`` holds the network's settings (SnnCfg, snn_config.py) and goes to SpikingNetwork whole. It is the spiking
+counterpart of the old rsl-rl ``ActorCritic``: rsl-rl 5 builds actor and critic as separate models, so "spiking
+actor-critic" = one SpikingModel for each. See docs/spiking.md.
 """
 
 from __future__ import annotations
@@ -15,14 +16,13 @@ import torch.nn as nn
 from rsl_rl.models import MLPModel
 from rsl_rl.modules import EmpiricalNormalization
 from rsl_rl.modules.distribution import Distribution
-from rsl_rl.utils import resolve_class
 from tensordict import TensorDict
 
 from grasp_gym.modules.network import SpikingNetwork
 
 
 class SpikingModel(MLPModel):
-    """rsl-rl model with a spiking network in place of the MLP; normalization/distribution as in MLPModel."""
+    """rsl-rl model with a spiking network in place of the MLP; normalization/distribution are MLPModel's."""
 
     def __init__(
         self,
@@ -31,67 +31,34 @@ class SpikingModel(MLPModel):
         obs_set: str,
         output_dim: int,
         hidden_dims: tuple[int, ...] | list[int] = (256,),
+        activation: str = "elu",
         obs_normalization: bool = False,
         distribution_cfg: dict | None = None,
-        snn_timesteps: int = 8,
-        lam: float = 0.5,
-        resistance: float = 1.0,
-        v_threshold: float = 1.0,
-        reset: str = "hard",
-        readout: str = "mean",
-        surrogate: str = "atan",
-        surrogate_slope: float = 2.0,
-        encoder: str = "direct",
-        encoder_low: float | list[float] = -3.0,
-        encoder_high: float | list[float] = 3.0,
-        input_gain: float = 2.0,
-        compile: bool | str = "auto",
+        snn: dict | None = None,
         value_normalization: bool = False,
-        activation: str | None = None,
     ) -> None:
-        """Build normalizer, distribution and SNN; `activation` is accepted for config compatibility and ignored.
+        """MLPModel's normalizer and distribution, and a SpikingNetwork of hidden_dims[0] LIF neurons built from snn
+        (SnnCfg's settings) in place of its MLP; `activation` only reaches the MLP that the network replaces.
 
         value_normalization (critics only): the network outputs the value in units of the running mean and std of
         the returns (GraphedPPO updates them before each update), so a readout of O(1) spikes x weights reaches
         returns of order 100 from the first update instead of after hundreds of Adam steps (docs/spiking.md)."""
-        # MLPModel.__init__ would build an unused MLP, so set up its attributes here instead
-        nn.Module.__init__(self)
         if len(hidden_dims) != 1:
             raise ValueError(
                 f"SpikingModel has exactly one hidden (LIF) layer: hidden_dims must have one entry, got {hidden_dims}."
             )
-        self.obs_groups, self.obs_dim = self._get_obs_dim(obs, obs_groups, obs_set)
-        self.obs_normalization = obs_normalization
-        self.obs_normalizer = EmpiricalNormalization(self.obs_dim) if obs_normalization else nn.Identity()
-        if distribution_cfg is not None:
-            dist_class, dist_cfg = resolve_class(distribution_cfg)
-            self.distribution: Distribution | None = dist_class(output_dim, **dist_cfg)
-            net_output_dim = self.distribution.input_dim
-        else:
-            self.distribution = None
-            net_output_dim = output_dim
         if value_normalization and distribution_cfg is not None:
             raise ValueError("value_normalization is for a critic: the actor's output is a distribution.")
+        # MLPModel's MLP is replaced below: its random initialization is undone, so the network's initial weights
+        # are drawn as if it had never been built (the runs of one seed keep their initial policy)
+        with torch.random.fork_rng(devices=[]):
+            super().__init__(
+                obs, obs_groups, obs_set, output_dim, hidden_dims, activation, obs_normalization, distribution_cfg
+            )
+        net_output_dim = output_dim if self.distribution is None else self.distribution.input_dim
         self.value_normalizer = EmpiricalNormalization(net_output_dim) if value_normalization else None
         # Named `mlp` because rsl-rl's MLPModel.forward and init_mlp_weights address the network by that name
-        self.mlp = SpikingNetwork(
-            self._get_latent_dim(),
-            net_output_dim,
-            hidden_dim=hidden_dims[0],
-            timesteps=snn_timesteps,
-            lam=lam,
-            resistance=resistance,
-            v_threshold=v_threshold,
-            reset=reset,
-            readout=readout,
-            surrogate=surrogate,
-            surrogate_slope=surrogate_slope,
-            encoder=encoder,
-            encoder_low=encoder_low,
-            encoder_high=encoder_high,
-            input_gain=input_gain,
-            compile=compile,
-        )
+        self.mlp = SpikingNetwork(self._get_latent_dim(), net_output_dim, hidden_dims[0], snn)
         own_init = self.distribution is not None and (
             type(self.distribution).init_mlp_weights is not Distribution.init_mlp_weights
         )

@@ -4,6 +4,7 @@ import math
 
 from grasp_gym.envs.base.base_task_config import BaseTaskCfg, BaseTaskCfgPPO
 from grasp_gym.envs.franka.franka_base_config import FrankaBaseCfg
+from grasp_gym.modules.snn_config import SnnCfg
 
 # The paper's default actor observation (N0 = 18); "delta" is its delta observation vector.
 POLICY_TERMS = ["grip_pos", "cube_pos", "delta", "grip_yaw_rel", "grip_tilt", "finger_pos", "grip_vel"]
@@ -114,26 +115,26 @@ class FrankaGraspCfg(FrankaBaseCfg):
             term_gains = {"prox_align": 1.5, "grip_geom": 1.5, "task": 0.5, "pose": 0.5}  # weight x gain inside
 
 
+SPIKING_MODEL = "grasp_gym.modules.spiking:SpikingModel"
+
+
+class LccSnnCfg(SnnCfg):
+    """The spiking network reading the observation through the paper's LCC latency code (spikes in)."""
+
+    encoder = "lcc"
+
+
 class FrankaGraspCfgPPO(BaseTaskCfgPPO):
-    """PPO with the fully spiking actor and critic (one LIF layer of N1 = 256, N-LIF readout)."""
+    """PPO with the fully spiking actor and critic (one LIF layer of N1 = 256, N-LIF readout): each model's `snn`
+    section is the network's settings (SnnCfg), given to it whole."""
 
     class actor(BaseTaskCfgPPO.actor):
-        class_name = "grasp_gym.modules.spiking:SpikingModel"
-        hidden_dims = [256]
-        obs_normalization = True
-        snn_timesteps = 8
-        encoder = "direct"  # current injection; "lcc" = the paper's latency spike code (docs/spiking.md)
-        encoder_low = -3.0  # LCC's min-max bounds in normalized units; one spike in T steps = T - 1 bins between them
-        encoder_high = 3.0
+        class_name = SPIKING_MODEL
+        snn = SnnCfg
 
     class critic(BaseTaskCfgPPO.critic):
-        class_name = "grasp_gym.modules.spiking:SpikingModel"
-        hidden_dims = [256]
-        obs_normalization = True
-        snn_timesteps = 8
-        encoder = "direct"  # current injection; "lcc" = the paper's latency spike code (docs/spiking.md)
-        encoder_low = -3.0  # LCC's min-max bounds in normalized units; one spike in T steps = T - 1 bins between them
-        encoder_high = 3.0
+        class_name = SPIKING_MODEL
+        snn = SnnCfg
         value_normalization = False  # the readout in units of the returns' running mean and std (docs/spiking.md)
 
     class runner(BaseTaskCfgPPO.runner):
@@ -177,10 +178,10 @@ class FrankaGraspSnnLccCfgPPO(FrankaGraspCfgPPO):
     """Spikes in, as a chip takes them: both networks read the observation through the paper's LCC code."""
 
     class actor(FrankaGraspCfgPPO.actor):
-        encoder = "lcc"
+        snn = LccSnnCfg
 
     class critic(FrankaGraspCfgPPO.critic):
-        encoder = "lcc"
+        snn = LccSnnCfg
 
     class runner(FrankaGraspCfgPPO.runner):
         experiment_name = "franka_grasp_snn_lcc"

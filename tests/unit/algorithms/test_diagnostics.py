@@ -13,7 +13,7 @@ from grasp_gym.modules.network import SpikingNetwork
 
 def _hand_set_network() -> SpikingNetwork:
     """3 LIF neurons driven by their biases alone (zero input weights): constant currents 3.0, 0.0 and 1.6."""
-    net = SpikingNetwork(2, 1, hidden_dim=3, timesteps=4, lam=0.5, v_threshold=1.0, compile=False)
+    net = SpikingNetwork(2, 1, hidden_dim=3, snn={"timesteps": 4, "lam": 0.5, "v_threshold": 1.0, "compile": False})
     with torch.no_grad():
         net.fc_in.weight.zero_()
         net.fc_in.bias.copy_(torch.tensor([3.0, 0.0, 1.6]))

@@ -76,7 +76,7 @@ def test_snntorch_runs_an_lcc_policy_on_the_hosts_spike_frames(tmp_path):
         hidden_dims=[64],
         obs_normalization=True,
         distribution_cfg={"class_name": "GaussianDistribution"},
-        encoder="lcc",
+        snn={"encoder": "lcc"},
     )
     model.update_normalization(obs)
     model.eval()

@@ -15,7 +15,7 @@ def _obs(x: torch.Tensor) -> TensorDict:
 
 def test_snn_probe_rates_equal_hand_counts():
     x = torch.tensor([[3.0, 0.5], [-1.6, 3.0]])
-    model = SpikingModel(_obs(x), {"actor": ["policy"]}, "actor", 3, hidden_dims=[4], snn_timesteps=4)
+    model = SpikingModel(_obs(x), {"actor": ["policy"]}, "actor", 3, hidden_dims=[4], snn={"timesteps": 4})
     net = model.mlp
     with torch.no_grad():
         net.fc_in.weight.copy_(torch.tensor([[1.0, 0], [0, 1], [-1, 0], [0, 0]]))

@@ -20,8 +20,9 @@ nir = pytest.importorskip("nir")
 N0, N1, A, B = 7, 48, 3, 256
 
 
-def _model(dist: str | None = "GaussianDistribution", **kwargs) -> tuple[SpikingModel, TensorDict]:
-    """A SpikingModel with random weights and a normalizer updated on shifted, scaled data."""
+def _model(dist: str | None = "GaussianDistribution", **snn) -> tuple[SpikingModel, TensorDict]:
+    """A SpikingModel with random weights and a normalizer updated on shifted, scaled data; snn: its network's
+    settings (SnnCfg's fields)."""
     torch.manual_seed(0)
     obs = TensorDict({"policy": 3.0 + torch.randn(B, N0) * torch.linspace(0.5, 4.0, N0)}, batch_size=[B])
     dist_cfg = {"class_name": dist} if dist else None
@@ -33,7 +34,7 @@ def _model(dist: str | None = "GaussianDistribution", **kwargs) -> tuple[Spiking
         hidden_dims=[N1],
         obs_normalization=True,
         distribution_cfg=dist_cfg,
-        **kwargs,
+        snn=snn,
     )
     with torch.no_grad():
         model.mlp.fc_in.bias.normal_(0.0, 0.5)  # non-zero b_in, so the bias path is exercised
@@ -54,7 +55,7 @@ def _model(dist: str | None = "GaussianDistribution", **kwargs) -> tuple[Spiking
     ],
 )
 def test_round_trip_matches_spikes_and_actions(tmp_path, readout, integrator, dist):
-    model, obs = _model(dist, readout=readout, lam=0.3, resistance=1.5, v_threshold=0.8, snn_timesteps=6)
+    model, obs = _model(dist, readout=readout, lam=0.3, resistance=1.5, v_threshold=0.8, timesteps=6)
     path = tmp_path / "exported" / "policy.nir"
     export_nir(model, path, dt=1e-3, mean_as_integrator=integrator, verbose=False)
     graph = nir.read(path)
@@ -71,7 +72,7 @@ def test_round_trip_matches_spikes_and_actions(tmp_path, readout, integrator, di
 
 
 def test_file_node_types_parameters_and_metadata(tmp_path, capsys):
-    model, _ = _model(lam=0.25, resistance=2.0, v_threshold=1.5, snn_timesteps=5)
+    model, _ = _model(lam=0.25, resistance=2.0, v_threshold=1.5, timesteps=5)
     path = tmp_path / "policy.nir"
     export_nir(model, path, dt=2e-3)
     assert path.exists()
@@ -95,7 +96,7 @@ def test_file_node_types_parameters_and_metadata(tmp_path, capsys):
 
 
 def test_integrator_readout_node(tmp_path):
-    model, _ = _model(snn_timesteps=4)
+    model, _ = _model(timesteps=4)
     graph = nir.read(
         export_runner_nir(types.SimpleNamespace(alg=types.SimpleNamespace(get_policy=lambda: model)), str(tmp_path))
     )
@@ -149,7 +150,7 @@ def test_play_export_formats_include_nir(tmp_path):
 def test_a_lif_readout_is_the_li_export_for_targets_without_li(tmp_path, readout):
     """readout_node='lif': the readout a LIF that never spikes; its membrane is the LI state step by step, so the
     actions read from it equal the LI export's and the trained model's."""
-    model, obs = _model(readout=readout, lam=0.3, resistance=1.5, v_threshold=0.8, snn_timesteps=6)
+    model, obs = _model(readout=readout, lam=0.3, resistance=1.5, v_threshold=0.8, timesteps=6)
     export_nir(model, tmp_path / "li.nir", verbose=False)
     export_nir(model, tmp_path / "lif.nir", readout_node="lif", verbose=False)
     li, lif = nir.read(tmp_path / "li.nir"), nir.read(tmp_path / "lif.nir")
@@ -168,7 +169,7 @@ def test_a_lif_readout_is_the_li_export_for_targets_without_li(tmp_path, readout
         export_nir(model, tmp_path / "x.nir", readout_node="lif", mean_as_integrator=True, verbose=False)
 
 
-LCC = {"encoder": "lcc", "lam": 0.3, "resistance": 1.5, "v_threshold": 0.8, "snn_timesteps": 6}
+LCC = {"encoder": "lcc", "lam": 0.3, "resistance": 1.5, "v_threshold": 0.8, "timesteps": 6}
 
 
 @pytest.mark.parametrize(

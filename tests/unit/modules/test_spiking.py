@@ -67,7 +67,7 @@ def test_network_readout_mean_and_last():
     torch.manual_seed(0)
     x = torch.randn(5, 4)
     for readout in ("mean", "last"):
-        net = SpikingNetwork(4, 3, hidden_dim=16, timesteps=6, readout=readout)
+        net = SpikingNetwork(4, 3, hidden_dim=16, snn={"timesteps": 6, "readout": readout})
         _, membranes = net.trace(x)
         expected = membranes.mean(0) if readout == "mean" else membranes[-1]
         assert torch.allclose(net(x), expected)
@@ -77,7 +77,7 @@ def test_spikes_are_binary_and_fresh_rate_is_healthy():
     torch.manual_seed(0)
     x = torch.randn(2048, 18)
     for encoder in ("direct", "lcc"):
-        net = SpikingNetwork(18, 7, hidden_dim=256, timesteps=8, encoder=encoder)
+        net = SpikingNetwork(18, 7, hidden_dim=256, snn={"timesteps": 8, "encoder": encoder})
         spikes, _ = net.trace(x)
         assert set(spikes.unique().tolist()) <= {0.0, 1.0}
         rate = spikes.amax(0).mean().item()
@@ -103,7 +103,7 @@ def test_surrogate_equals_analytic_values():
 def test_surrogate_gradient_reaches_input_weights():
     torch.manual_seed(0)
     for surrogate in ("atan", "fast_sigmoid"):
-        net = SpikingNetwork(6, 2, hidden_dim=32, timesteps=5, surrogate=surrogate)
+        net = SpikingNetwork(6, 2, hidden_dim=32, snn={"timesteps": 5, "surrogate": surrogate})
         net(torch.randn(64, 6)).pow(2).sum().backward()
         grad = net.fc_in.weight.grad
         assert torch.isfinite(grad).all() and grad.abs().sum() > 0
@@ -152,7 +152,8 @@ class _RandomEnv(VecEnv):
 
 
 def _train_cfg(encoder: str = "direct") -> dict:
-    snn = {"class_name": SNN, "hidden_dims": [32], "snn_timesteps": 5, "obs_normalization": True, "encoder": encoder}
+    settings = {"timesteps": 5, "encoder": encoder}
+    snn = {"class_name": SNN, "hidden_dims": [32], "obs_normalization": True, "snn": settings}
     return {
         "algorithm": {"class_name": "PPO", "num_learning_epochs": 2, "num_mini_batches": 2, "schedule": "fixed"},
         "actor": {**snn, "activation": "relu", "distribution_cfg": {"class_name": "GaussianDistribution"}},
@@ -175,7 +176,7 @@ def _rollout_and_update(alg: PPO, env: _RandomEnv, steps: int) -> dict:
 
 def test_lcc_bounds_set_on_the_command_line_reach_both_encoders():
     train_cfg = FrankaGraspSnnLccCfgPPO()
-    overrides = ["actor.encoder_low=-1.5", "actor.encoder_high=1", "critic.encoder_low=-2"]
+    overrides = ["actor.snn.encoder_low=-1.5", "actor.snn.encoder_high=1", "critic.snn.encoder_low=-2"]
     overrides += ["actor.hidden_dims=[8]", "critic.hidden_dims=[8]"]  # small networks: the bounds are width-free
     apply_overrides(FrankaGraspCfg(), train_cfg, ["train." + item for item in overrides])
     cfg = train_cfg_to_runner_dict(train_cfg)
@@ -289,3 +290,20 @@ def test_value_normalized_critic_outputs_returns_units_and_exports_them():
             value_normalization=True,
             distribution_cfg={"class_name": "GaussianDistribution"},
         )
+
+
+def test_the_snn_section_reaches_the_network_whole_and_unknown_settings_are_refused():
+    obs = TensorDict({"policy": torch.randn(4, 5)}, batch_size=[4])
+    snn = {"timesteps": 3, "lam": 0.25, "readout": "last", "encoder": "lcc", "encoder_low": -1.0}
+    torch.manual_seed(3)
+    model = SpikingModel(obs, {"actor": ["policy"]}, "actor", 2, hidden_dims=[16], snn=snn)
+    net = model.mlp
+    assert (net.timesteps, net.lif.lam, net.nlif.lam, net.mean_readout) == (3, 0.25, 0.25, False)
+    assert net.encoder.low.tolist() == [-1.0] * 5 and net.encoder.high.tolist() == [3.0] * 5  # SnnCfg's default
+    # MLPModel's own MLP, which the network replaces, draws nothing from the random stream: the network's initial
+    # weights are those of the network built alone from the same seed
+    torch.manual_seed(3)
+    alone = SpikingNetwork(5, 2, 16, snn)
+    assert torch.equal(net.fc_in.weight, alone.fc_in.weight) and torch.equal(net.fc_out.weight, alone.fc_out.weight)
+    with pytest.raises(ValueError, match=r"unknown snn setting 'snn_timesteps'; the settings are: timesteps, lam"):
+        SpikingModel(obs, {"actor": ["policy"]}, "actor", 2, hidden_dims=[16], snn={"snn_timesteps": 8})
