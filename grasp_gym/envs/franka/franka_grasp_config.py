@@ -3,6 +3,8 @@
 import math
 
 from grasp_gym.envs.base.base_task_config import BaseTaskCfg, BaseTaskCfgPPO
+from grasp_gym.envs.franka.franka_base_config import FrankaBaseCfg
+from grasp_gym.modules.snn_config import SnnCfg
 
 # The paper's default actor observation (N0 = 18); "delta" is its delta observation vector.
 POLICY_TERMS = ["grip_pos", "cube_pos", "delta", "grip_yaw_rel", "grip_tilt", "finger_pos", "grip_vel"]
@@ -10,94 +12,91 @@ VANILLA_POLICY_TERMS = [t for t in POLICY_TERMS if t != "delta"]
 PRIVILEGED_TERMS = ["arm_qpos", "pad_contacts", "cube_lin_vel"]
 
 
-class FrankaGraspCfg(BaseTaskCfg):
+class FrankaGraspCfg(FrankaBaseCfg):
     """SNN + curriculum task of the paper: end-effector control, 18 observations, 500 decisions."""
 
-    class env(BaseTaskCfg.env):
+    class env(FrankaBaseCfg.env):
         num_envs = 8192
         num_observations = 18
-        num_actions = 7
         episode_length_s = 10.0  # 500 decisions at 50 Hz: the paper's T = 500
         fall_margin = 0.05  # m below the table top: the cube left the table
 
-    class sim(BaseTaskCfg.sim):
-        dt = 0.01  # s: the model is tuned stable at 5-10 ms (resources/robots/franka/README.md)
-        decimation = 2  # 50 Hz decisions; half the physics steps of dt 0.005 x 4 for the same control rate
-
-    class init_state(BaseTaskCfg.init_state):
-        joint_noise = 0.1  # rad
+    class init_state(FrankaBaseCfg.init_state):
         cube_region = {"x": [0.40, 0.65], "y": [-0.20, 0.20], "yaw": [-math.pi / 4, math.pi / 4]}
 
-    class control(BaseTaskCfg.control):
-        mode = "ee"  # "ee": dpos(3) + daxis-angle(3) + gripper(1); "joint": 7 joint deltas + 2 fingers
-        pos_scale = 0.05  # m of IK target per decision at |a| = 1 (the arm tracks ~1/3 of it per decision)
-        rot_scale = 0.10  # rad per decision at |a| = 1
-        joint_scale = 0.05  # rad per decision at |a| = 1 (joint mode)
-        ik_damping = 0.05  # damped least squares lambda
-        clip_actions = 1.0
-
-    class observations(BaseTaskCfg.observations):
+    class observations(FrankaBaseCfg.observations):
         policy = POLICY_TERMS
         critic = POLICY_TERMS + PRIVILEGED_TERMS
 
-    class normalization(BaseTaskCfg.normalization):
-        class obs_scales:
-            grip_vel = 0.5
-
+    class normalization(FrankaBaseCfg.normalization):
         minmax_bounds = {
-            "grip_pos": ([0.0, -0.6, -0.05], [0.9, 0.6, 0.9]),
+            **FrankaBaseCfg.normalization.minmax_bounds,
             "cube_pos": ([0.2, -0.45, -0.05], [0.9, 0.45, 0.5]),
             "delta": ([-0.8, -0.8, -0.9], [0.8, 0.8, 0.9]),
             "grip_yaw_rel": (-1.0, 1.0),
-            "grip_tilt": (-1.0, 1.0),
-            "finger_pos": (0.0, 0.04),
-            "grip_vel": (-2.0, 2.0),
-            "arm_qpos": (-3.1, 3.8),
             "pad_contacts": (0.0, 1.0),
             "cube_lin_vel": (-2.0, 2.0),
             "cube_size": (0.03, 0.07),  # m (the *_dr tasks' critic)
         }
 
-    class noise(BaseTaskCfg.noise):
-        add_noise = False
-
-        class noise_scales:
-            grip_pos = 0.002
+    class noise(FrankaBaseCfg.noise):
+        class noise_scales(FrankaBaseCfg.noise.noise_scales):
             cube_pos = 0.002
             delta = 0.002
 
-    class rewards(BaseTaskCfg.rewards):
-        class scales:
-            prox_align = 1.0
-            grip_geom = 1.0
-            task = 1.0
-            pose = 1.0
-            pose_penalty = 1.0
-            lift = 0.0
-            action_rate = 0.0
+    # the paper's five terms (docs/rewards.md maps each parameter to its symbol). Tuned: the distance kernels wide
+    # enough that the start (d ~ 0.5 m) still has a gradient; the grip-geometry terms, which can be satisfied far
+    # from the cube, kept small against proximity and the task reward
+    class rewards(FrankaBaseCfg.rewards):
+        class prox_align:  # r_prox-align: four 1 - tanh(sharpness x distance) kernels
+            scale = 1.0
+            distance_weight = 1.0  # alpha1, on (d + d_lf + d_rf) / 3: grip site and both pads to the cube
+            distance_sharpness = 3.0  # kappa1, 1/m
+            xy_alignment_weight = 1.0  # alpha2, on d_align: grip site to the cube in the xy plane
+            xy_alignment_sharpness = 5.0  # kappa2, 1/m
+            pad_midpoint_weight = 2.0  # alpha3, on d_mid: the pads' midpoint to the cube, 3-D
+            pad_midpoint_sharpness = 10.0  # kappa3, 1/m
+            axis_offset_weight = 1.0  # alpha4, on dx + dy
+            axis_offset_sharpness = 5.0  # kappa4, 1/m
 
-        # coefficients named as in the paper
-        # tuned: kappa wide enough that the start (d ~ 0.5 m) still has a gradient; the grip-geometry terms,
-        # which can be satisfied far from the cube, kept small against proximity and the task reward
-        alpha = [1.0, 1.0, 2.0, 1.0]
-        kappa = [3.0, 5.0, 10.0, 5.0]
-        beta = [0.1, 0.3, 0.5]
-        xi = [50.0, 10.0, 50.0]
-        gamma = 1.0
-        varsigma = 5.0
-        delta = [0.25, 0.25]
-        vartheta = [3.0, 1.0, 1.0]
-        penalty_lambda = 0.1
-        g_open = 0.08  # m, g* while approaching (fully open)
-        close_radius = 0.02  # m, within this the target opening g* becomes the cube width
+        class grip_geom:  # r_grip-geom
+            scale = 1.0
+            level_pads_weight = 0.1  # beta1, on |z_lf - z_rf|
+            level_pads_sharpness = 50.0  # xi1, 1/m
+            pad_height_weight = 0.3  # beta2, on |z_mid - z_cube|
+            pad_height_sharpness = 10.0  # xi2, 1/m
+            opening_weight = 0.5  # beta3, exp(-xi3 |g - g*|)
+            opening_sharpness = 50.0  # xi3, 1/m
+            open_width = 0.08  # m, the target opening g* while approaching (fully open)
+            close_radius = 0.02  # m: with the pads' midpoint this close to the cube (xy and height), g* = cube width
+
+        class task:  # r_task = gamma x 1_grasped x varsigma
+            scale = 1.0
+            grasp_weight = 1.0  # gamma (the curriculum's weight gamma(t) comes on top)
+            grasp_bonus = 5.0  # varsigma, the reward of one grasped decision
+
+        class pose:  # r_pose
+            scale = 1.0
+            verticality_weight = 0.25  # delta1, on nu_z = |(R z)_z|
+            yaw_alignment_weight = 0.25  # delta2, on 1 - tanh(vartheta1 eps_xy)
+            yaw_alignment_sharpness = 3.0  # vartheta1
+
+        class pose_penalty:  # p_pose = -(vartheta2 eps_xy + vartheta3 (1 - nu_z)) lambda
+            scale = 1.0
+            yaw_misalignment_weight = 1.0  # vartheta2
+            tilt_weight = 1.0  # vartheta3
+            penalty_factor = 0.1  # lambda
+
+        class lift:  # beyond the paper: the cube's rise while grasped, saturating at success.lift_height
+            scale = 0.0
+
+    class success(FrankaBaseCfg.success):
+        # grasped: both pads touch the cube, the fingers squeeze and the opening is near the cube's width
         squeeze_margin = 0.002  # m, finger target this much narrower than the opening = squeezing
         width_tolerance = 0.008  # m, opening within cube width +- this counts as closed on the cube
-        lift_height = 0.04  # m above rest for "lifted"
+        lift_height = 0.04  # m above rest for "lifted" (a lift success; the lift term saturates there)
 
-    class success:
-        hold_steps = 10  # consecutive grasped decisions that make an episode a grasp success
-
-    class curriculum(BaseTaskCfg.curriculum):
+    class curriculum(FrankaBaseCfg.curriculum):
         enabled = True
         stages = [
             {"until_step": 2000, "weights": {"prox_align": 1.0, "grip_geom": 0.3, "task": 0.5, "pose": 1.0}},
@@ -105,35 +104,37 @@ class FrankaGraspCfg(BaseTaskCfg):
         ]
         blend_steps = 0
 
-        class dead_zone(BaseTaskCfg.curriculum.dead_zone):
+        # the paper's dead zone: while d_mid drifts away from its episode minimum, the alignment terms weigh more
+        # and the grasp terms less (docs/curriculum.md)
+        class dead_zone:
             enabled = True
+            hold_steps = 50  # env steps the dead zone lasts at most
             near = 0.05  # m: the episode's minimum d_mid must go below this first
             rise = 0.03  # m: d_mid rising more than this above the minimum enters the dead zone
             margin = 0.01  # m: leaving early once d_mid < minimum + margin
-            align_terms = ["prox_align", "grip_geom"]
-            grasp_terms = ["task", "pose"]
+            term_gains = {"prox_align": 1.5, "grip_geom": 1.5, "task": 0.5, "pose": 0.5}  # weight x gain inside
+
+
+SPIKING_MODEL = "grasp_gym.modules.spiking:SpikingModel"
+
+
+class LccSnnCfg(SnnCfg):
+    """The spiking network reading the observation through the paper's LCC latency code (spikes in)."""
+
+    encoder = "lcc"
 
 
 class FrankaGraspCfgPPO(BaseTaskCfgPPO):
-    """PPO with the fully spiking actor and critic (one LIF layer of N1 = 256, N-LIF readout)."""
+    """PPO with the fully spiking actor and critic (one LIF layer of N1 = 256, N-LIF readout): each model's `snn`
+    section is the network's settings (SnnCfg), given to it whole."""
 
     class actor(BaseTaskCfgPPO.actor):
-        class_name = "grasp_gym.modules.spiking:SpikingModel"
-        hidden_dims = [256]
-        obs_normalization = True
-        snn_timesteps = 8
-        encoder = "direct"  # current injection; "lcc" = the paper's latency spike code (docs/spiking.md)
-        encoder_low = -3.0  # LCC's min-max bounds in normalized units; one spike in T steps = T - 1 bins between them
-        encoder_high = 3.0
+        class_name = SPIKING_MODEL
+        snn = SnnCfg
 
     class critic(BaseTaskCfgPPO.critic):
-        class_name = "grasp_gym.modules.spiking:SpikingModel"
-        hidden_dims = [256]
-        obs_normalization = True
-        snn_timesteps = 8
-        encoder = "direct"  # current injection; "lcc" = the paper's latency spike code (docs/spiking.md)
-        encoder_low = -3.0  # LCC's min-max bounds in normalized units; one spike in T steps = T - 1 bins between them
-        encoder_high = 3.0
+        class_name = SPIKING_MODEL
+        snn = SnnCfg
         value_normalization = False  # the readout in units of the returns' running mean and std (docs/spiking.md)
 
     class runner(BaseTaskCfgPPO.runner):
@@ -177,10 +178,10 @@ class FrankaGraspSnnLccCfgPPO(FrankaGraspCfgPPO):
     """Spikes in, as a chip takes them: both networks read the observation through the paper's LCC code."""
 
     class actor(FrankaGraspCfgPPO.actor):
-        encoder = "lcc"
+        snn = LccSnnCfg
 
     class critic(FrankaGraspCfgPPO.critic):
-        encoder = "lcc"
+        snn = LccSnnCfg
 
     class runner(FrankaGraspCfgPPO.runner):
         experiment_name = "franka_grasp_snn_lcc"
@@ -197,8 +198,8 @@ class FrankaLiftCfg(FrankaGraspCfg):
     """Beyond the paper: the same task with a lift term, success = lifted."""
 
     class rewards(FrankaGraspCfg.rewards):
-        class scales(FrankaGraspCfg.rewards.scales):
-            lift = 2.0
+        class lift(FrankaGraspCfg.rewards.lift):
+            scale = 2.0
 
 
 class FrankaLiftCfgPPO(FrankaGraspCfgPPO):

@@ -5,20 +5,20 @@ from __future__ import annotations
 import torch
 
 from grasp_gym.envs.franka.franka_grasp import FrankaGrasp
+from grasp_gym.envs.franka.table_region import RegionAboveTable
 
 
 class FrankaPick(FrankaGrasp):
     """FrankaGrasp plus a goal per env, "goal_delta" / "goal_pos" observations and a goal-tracking reward.
 
-    Pick success: the cube centre within rewards.goal_tolerance of the goal while the grasp has held for
+    Pick success: the cube centre within success.goal_tolerance of the goal while the grasp has held for
     success.hold_steps decisions; "placed and static" also needs every arm joint slower than
-    rewards.static_joint_speed (ManiSkill3's is_robot_static)."""
+    success.static_joint_speed (ManiSkill3's is_robot_static)."""
 
     def _init_buffers(self) -> None:
         super()._init_buffers()
-        n, dev, region = self.num_envs, self.device, self.cfg.init_state.goal_region
-        self.goal_low = torch.tensor([region["x"][0], region["y"][0], self.table_top + region["z"][0]], device=dev)
-        self.goal_high = torch.tensor([region["x"][1], region["y"][1], self.table_top + region["z"][1]], device=dev)
+        n, dev = self.num_envs, self.device
+        self.goal_region = RegionAboveTable(self.cfg.init_state.goal_region, self.table_top, dev)
         self.goal_pos = torch.zeros(n, 3, device=dev)
         self.pick_success = torch.zeros(n, dtype=torch.bool, device=dev)
         self.placed_static_success = torch.zeros(n, dtype=torch.bool, device=dev)
@@ -29,9 +29,7 @@ class FrankaPick(FrankaGrasp):
         self.pick_success.masked_fill_(mask, False)
         self.placed_static_success.masked_fill_(mask, False)
         self.time_to_pick.masked_fill_(mask, -1)
-        u = torch.rand(self.num_envs, 3, device=self.device)
-        sample = self.goal_low + u * (self.goal_high - self.goal_low)
-        torch.where(mask.unsqueeze(1), sample, self.goal_pos, out=self.goal_pos)  # in place: carried state
+        self.goal_region.resample(mask, self.goal_pos)
 
     def goal_distance(self) -> torch.Tensor:
         """Distance from the cube centre to the goal per env (m)."""
@@ -39,14 +37,13 @@ class FrankaPick(FrankaGrasp):
 
     def check_termination(self) -> None:
         super().check_termination()  # the grasp streak of this decision first
-        placed = (self.goal_distance() < self.cfg.rewards.goal_tolerance) & (
-            self.grasp_streak >= self.cfg.success.hold_steps
-        )
+        success = self.cfg.success
+        placed = (self.goal_distance() < success.goal_tolerance) & (self.grasp_streak >= success.hold_steps)
         arm_speed = self.sim.qvel[:, self.arm_vadr].abs().amax(dim=-1)
         newly = placed & ~self.pick_success
         torch.where(newly, self.episode_length_buf, self.time_to_pick, out=self.time_to_pick)
         self.pick_success |= placed
-        self.placed_static_success |= placed & (arm_speed < self.cfg.rewards.static_joint_speed)
+        self.placed_static_success |= placed & (arm_speed < success.static_joint_speed)
 
     def _episode_outcome(self) -> dict:
         return {
@@ -62,9 +59,9 @@ class FrankaPick(FrankaGrasp):
         terms["goal_pos"] = self.goal_pos
         return terms
 
-    def _reward_goal(self) -> torch.Tensor:
-        """grasped x (1 - tanh(goal_kappa * |goal - cube|)): 1 with the held cube at the goal (m)."""
-        return (1.0 - torch.tanh(self.cfg.rewards.goal_kappa * self.goal_distance())) * self.geo.grasped.float()
+    def _reward_goal(self, sharpness: float) -> torch.Tensor:
+        """grasped x (1 - tanh(sharpness * |goal - cube|)): 1 with the held cube at the goal (m)."""
+        return (1.0 - torch.tanh(sharpness * self.goal_distance())) * self.geo.grasped.float()
 
     def _episode_metric_names(self) -> list:
         return super()._episode_metric_names() + ["Success/pick", "Success/placed_static"]
