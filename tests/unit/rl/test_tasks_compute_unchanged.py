@@ -1,11 +1,16 @@
 """The paper's four tasks (and pick, lift, reach) train bit-identically to the digests in tests/data/: 3 PPO
 iterations on the CPU from a fixed seed, each checkpoint tensor and the last observations and rewards compared by
 sha256. A refactor of the envs, the configs or the models must leave them equal; a change that means to alter what
-a task computes rewrites them on purpose: python tests/unit/rl/test_tasks_compute_unchanged.py --write."""
+a task computes rewrites them on purpose: python tests/unit/rl/test_tasks_compute_unchanged.py --write.
+
+The digests hold for the numeric stack they were recorded with (NUMERIC_PACKAGES at the versions stored beside them,
+constraints.txt's): another physics or torch release computes other bits, so there the test is skipped, naming
+the versions (CI's run with the newest releases; other tests check behaviour there)."""
 
 from __future__ import annotations
 
 import hashlib
+import importlib.metadata
 import json
 import os
 import sys
@@ -18,6 +23,14 @@ PAPER_TASKS = ["franka_grasp_snn", "franka_grasp_ann", "franka_grasp_snn_vanilla
 OTHER_TASKS = ["franka_grasp_snn_lcc", "franka_grasp_snn_dr", "franka_pick_snn", "franka_lift_snn", "franka_reach_snn"]
 NUM_ENVS, ITERATIONS, SEED = 6, 3, 7
 STAGE_SWITCH = 40  # env step of the curriculum's second stage: 3 x 24 steps cover both stages
+NUMERIC_PACKAGES = ["torch", "numpy", "warp-lang", "mujoco", "mujoco-warp", "rsl-rl-lib"]
+VERSIONS = "_versions"
+
+
+def installed_versions() -> dict:
+    """The installed version of each package whose arithmetic the digests depend on (public part: torch's CPU and
+    PyPI wheels of one release, 2.13.0+cpu and 2.13.0, compute the same on the CPU)."""
+    return {name: importlib.metadata.version(name).split("+")[0] for name in NUMERIC_PACKAGES}
 
 
 def _digest(tensor: torch.Tensor) -> str:
@@ -75,7 +88,15 @@ def _stored() -> dict:
 
 @pytest.mark.parametrize("task", PAPER_TASKS + OTHER_TASKS)
 def test_training_is_bit_identical_to_the_recorded_digests(task):
-    expected = _stored()[task]
+    stored = _stored()
+    other = {
+        k: f"{v} (digests: {stored[VERSIONS].get(k)})"
+        for k, v in installed_versions().items()
+        if stored[VERSIONS].get(k) != v
+    }
+    if other:
+        pytest.skip(f"digests recorded with another numeric stack: {other}")
+    expected = stored[task]
     got = train_digests(task)
     differ = sorted(k for k in set(expected) | set(got) if expected.get(k) != got.get(k))
     assert not differ, f"{task}: {len(differ)} of {len(expected)} entries differ, e.g. {differ[:6]}"
@@ -85,6 +106,11 @@ if __name__ == "__main__" and "--write" in sys.argv:
     sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", ".."))
     tasks = [a for a in sys.argv[1:] if not a.startswith("--")] or PAPER_TASKS + OTHER_TASKS
     stored = _stored() if os.path.exists(DIGESTS) else {}
+    if stored.get(VERSIONS, installed_versions()) != installed_versions():
+        sys.exit(
+            f"the stored digests are of {stored[VERSIONS]}: write all of them anew (remove {DIGESTS}) or install those"
+        )
+    stored[VERSIONS] = installed_versions()
     for name in tasks:
         stored[name] = train_digests(name)
         print(f"{name}: {len(stored[name])} digests")
