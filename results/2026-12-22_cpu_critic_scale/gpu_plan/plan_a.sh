@@ -1,15 +1,21 @@
-# Call 2 of the plan (after `bash .gpu/part1/take`): install, then five runs at once, 150 iterations each:
-# the baseline on seed 6 (never grasps) and 5 (learns), value normalization on seeds 4 and 6, and value normalization
-# with the critic's own fixed learning rate on seed 6. Writes /tmp/winner.txt, the --set flags the sweeps take.
+# Call 2 of the plan (after `bash .gpu/part1/take`): install, then six runs at once, 150 iterations each:
+# the baseline on seed 6 (never grasps) and 5 (learns), seed 6's env with seed 5's initial weights (which of the two
+# carries the failure), value normalization on seeds 4 and 6, and value normalization with the critic's own fixed
+# learning rate on seed 6. Writes /tmp/winner.txt, the --set flags the sweeps take.
 bash .gpu/part2/take || exit 1
 here=$(dirname "$0"); . "$here/env.sh"
 VN="--set train.critic.value_normalization=True"
 LR="--set train.algorithm.critic_learning_rate=0.001"
 pids=()
 run base 6 150 & pids+=($!); run base 5 150 & pids+=($!)
+run swap 6 150 --weights_seed 5 & pids+=($!)
 run vn 4 150 $VN & pids+=($!); run vn 6 150 $VN & pids+=($!)
 run vnlr 6 150 $VN $LR & pids+=($!)
 wait "${pids[@]}"
-python3 "$here/summary.py" /tmp/gpujobs/base /tmp/gpujobs/vn /tmp/gpujobs/vnlr
+python3 "$here/summary.py" /tmp/gpujobs/base /tmp/gpujobs/swap /tmp/gpujobs/vn /tmp/gpujobs/vnlr
 python3 "$here/pick.py" > /tmp/winner.txt; echo "the sweeps take: $(cat /tmp/winner.txt)"
 tar -C /tmp/gpujobs -czf $OUT/plan_a.tgz .
+# the runs' TensorBoard events: Perf/learning_time on measured iterations against the others is the diagnostics' cost
+find /tmp/gglogs -name 'events.out.tfevents*' | tar -czf $OUT/tb_plan_a.tgz -T -
+# the diagnostics' cost, the card alone now: the update with the measurement off and on, against an iteration
+timeout 150 python3 "$here/diag_cost.py" > $OUT/diag_cost.log 2>&1; tail -9 $OUT/diag_cost.log
