@@ -32,15 +32,15 @@ class TaskRegistry:
         self.train_cfgs: dict[str, object] = {}
 
     def register(self, name: str, task_class: type, env_cfg, train_cfg) -> None:
-        """Register a task name; the configs may be classes or instances."""
+        """Register a task name; the configs may be classes or instances. A train config whose
+        runner.experiment_name is None logs under the task's name."""
         if not isinstance(name, str) or not name:
             raise ValueError(f"task name must be a non-empty string, got {name!r}")
         if not inspect.isclass(task_class):
             raise ValueError(f"task_class for '{name}' must be a class, got {task_class!r}")
-        entry = (task_class, env_cfg, train_cfg)
-        if name in self.task_classes and entry != self._entry(name):
+        if name in self.task_classes and (task_class, env_cfg, train_cfg) != self._entry(name):
             raise ValueError(f"task '{name}' is already registered with other classes")
-        self.task_classes[name], self.env_cfgs[name], self.train_cfgs[name] = entry
+        self.task_classes[name], self.env_cfgs[name], self.train_cfgs[name] = task_class, env_cfg, train_cfg
 
     def _entry(self, name: str) -> tuple:
         """The registered (task_class, env_cfg, train_cfg) of name."""
@@ -63,9 +63,14 @@ class TaskRegistry:
         return self.task_classes[name]
 
     def get_cfgs(self, name: str) -> tuple:
-        """Fresh (env_cfg, train_cfg) instances of the task name."""
+        """Fresh (env_cfg, train_cfg) instances of the task name. The train config's runner.experiment_name is the
+        task's name where the config leaves it None."""
         self._check_name(name)
-        return fresh_copy(self.env_cfgs[name]), fresh_copy(self.train_cfgs[name])
+        env_cfg = fresh_copy(self.env_cfgs[name])
+        train_cfg = fresh_copy(self.train_cfgs[name])
+        if train_cfg.runner.experiment_name is None:
+            train_cfg.runner.experiment_name = name
+        return env_cfg, train_cfg
 
     def make_env(self, name: str, env_cfg=None, device: str = "cpu", headless: bool = True):
         """The env of task name with env_cfg (default: the registered one) on device ('cpu' or 'cuda:N'); on the CPU

@@ -152,7 +152,7 @@ DOC = os.path.join(GRASP_GYM_ROOT_DIR, "docs", "new_task.md")
 WALKTHROUGH_TASK = "franka_reach_snn"  # the example task docs/new_task.md builds
 SOURCES = [
     os.path.join(GRASP_GYM_ROOT_DIR, "grasp_gym", "envs", *p)
-    for p in [("franka", "franka_reach.py"), ("franka", "franka_reach_config.py"), ("__init__.py",)]
+    for p in [("franka", "franka_reach.py"), ("franka", "franka_reach_config.py"), ("franka", "__init__.py")]
 ]
 
 

@@ -31,8 +31,9 @@ def _parse_value(path: str, raw: str, default):
     return value
 
 
-def _apply_one(cfg, root: str, dotted: str, raw: str) -> None:
-    """Apply one 'a.b.c' = raw override to cfg (a config object; dict fields are walked by key)."""
+def _locate(cfg, root: str, dotted: str) -> tuple:
+    """(the section or dict holding the field 'a.b.c' of cfg, its name, its current value, its full path);
+    ValueError naming what is wrong with a path that is no field."""
     parts = dotted.split(".")
     node, where = cfg, root.rstrip(".") or "config"
     for i, part in enumerate(parts):
@@ -49,16 +50,33 @@ def _apply_one(cfg, root: str, dotted: str, raw: str) -> None:
                 raise ValueError(
                     f"'{full}' is a config section, not a field; set one of: {', '.join(sorted(field_names(child)))}"
                 )
-            value = coerce(full, child, _parse_value(full, raw, child))
-            if isinstance(node, dict):
-                node[part] = value
-            else:
-                setattr(node, part, value)
-        elif not (is_section(child) or isinstance(child, dict)):
+            return node, part, child, full
+        if not (is_section(child) or isinstance(child, dict)):
             raise ValueError(
                 f"unknown config path '{root}{dotted}': '{full}' is a {type_name(child)} field, not a section"
             )
         node, where = child, full
+
+
+def _assign(node, name: str, value) -> None:
+    """Set field name of a section (or key of a dict field) to value."""
+    if isinstance(node, dict):
+        node[name] = value
+    else:
+        setattr(node, name, value)
+
+
+def set_field(cfg, dotted: str, value, root: str = "") -> None:
+    """Set the field 'a.b.c' of config cfg to value, checked against the field's type (int promoted to float);
+    ValueError for an unknown path or a value that does not fit."""
+    node, name, current, full = _locate(cfg, root, dotted)
+    _assign(node, name, coerce(full, current, value))
+
+
+def _apply_one(cfg, root: str, dotted: str, raw: str) -> None:
+    """Apply one 'a.b.c' = raw override to cfg (a config object; dict fields are walked by key)."""
+    node, name, current, full = _locate(cfg, root, dotted)
+    _assign(node, name, coerce(full, current, _parse_value(full, raw, current)))
 
 
 def split_override(item: str) -> tuple[str, str]:

@@ -21,7 +21,7 @@ def test_the_walkthrough_pasted_into_fresh_files_builds_and_trains(tmp_path):
     os.symlink(os.path.join(GRASP_GYM_ROOT_DIR, "resources"), copy / "resources")  # the scene files
     for path in SOURCES[:2]:
         os.remove(copy / os.path.relpath(path, GRASP_GYM_ROOT_DIR))
-    registry = copy / "grasp_gym" / "envs" / "__init__.py"
+    registry = copy / "grasp_gym" / "envs" / "franka" / "__init__.py"
     kept = [line for line in read(registry).splitlines() if "reach" not in line.lower()]
     registry.write_text("\n".join(kept) + "\n")
     for path, blocks in blocks_by_file(read(DOC)).items():

@@ -7,10 +7,10 @@ import pytest
 import yaml
 from small_configs import ChildCfg, SmallPPO, small_env
 
-from grasp_gym.envs.base.base_task_config import BaseTaskCfg
+from grasp_gym.envs.base.base_task_config import BaseTaskCfg, BaseTaskCfgPPO
 from grasp_gym.envs.franka.franka_reach import FrankaReach
 from grasp_gym.envs.franka.franka_reach_config import FrankaReachCfg
-from grasp_gym.registry import TaskRegistry
+from grasp_gym.registry import TaskRegistry, task_registry
 from grasp_gym.rl.checkpoints import CheckpointError
 from grasp_gym.rl.run_folder import new_run_dir
 from grasp_gym.rl.runner import GraspGymRunner
@@ -103,3 +103,34 @@ def test_the_registry_imports_first_in_a_fresh_interpreter():
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr[-2000:]
     assert p.stdout.split() == ["8192"]  # FrankaGraspCfg.env.num_envs
+
+
+def test_experiment_name_is_the_task_name_unless_the_config_sets_one():
+    reg = TaskRegistry()
+    reg.register("unnamed", FrankaReach, ChildCfg, BaseTaskCfgPPO)
+    reg.register("named", FrankaReach, ChildCfg, SmallPPO)  # SmallPPO sets experiment_name = "unit"
+    assert BaseTaskCfgPPO().runner.experiment_name is None
+    assert reg.get_cfgs("unnamed")[1].runner.experiment_name == "unnamed"
+    assert reg.get_cfgs("named")[1].runner.experiment_name == "unit"
+
+
+def test_the_built_in_tasks_log_under_the_names_they_always_had():
+    # the run folders logs/<experiment_name>/ of every documented command and of the pretrained runs
+    names = {name: task_registry.get_cfgs(name)[1].runner.experiment_name for name in task_registry.task_names}
+    assert names == {
+        "franka_grasp_snn": "franka_grasp_snn",
+        "franka_grasp_ann": "franka_grasp_ann",
+        "franka_grasp_snn_dr": "franka_grasp_snn_dr",
+        "franka_grasp_snn_lcc": "franka_grasp_snn_lcc",
+        "franka_grasp_snn_vanilla": "franka_grasp_snn_vanilla",
+        "franka_grasp_ann_vanilla": "franka_grasp_ann_vanilla",
+        "franka_lift_snn": "franka_lift_snn",
+        "franka_pick_snn": "franka_pick_snn",
+        "franka_pick_ann": "franka_pick_ann",
+        "franka_reach_snn": "franka_reach_snn",
+    }
+    assert task_registry.get_cfgs("franka_reach_snn")[1].runner.max_iterations == 300
+    assert task_registry.get_cfgs("franka_grasp_snn")[1].runner.max_iterations == 1500
+    lcc = task_registry.get_cfgs("franka_grasp_snn_lcc")[1]
+    assert (lcc.actor.snn.encoder, lcc.critic.snn.encoder) == ("lcc", "lcc")
+    assert task_registry.get_cfgs("franka_grasp_snn")[1].actor.snn.encoder == "direct"  # the variant left it alone

@@ -165,7 +165,7 @@ class BaseTaskCfgPPO(BaseConfig):
         # observations (tested; 0 NaN observations in benchmark.py's soak), so it is off by default
         check_for_nan = False
         torch_compile_mode = None
-        experiment_name = "default"
+        experiment_name = None  # runs go to logs/<experiment_name>/; None: the registered task's name
         run_name = ""
         resume = False
         load_run = -1  # -1 = last run

@@ -1,8 +1,10 @@
-"""Configs of the Franka grasp tasks: SNN/ANN x curriculum/vanilla, and a lift variant."""
+"""Configs of the Franka grasp tasks: the paper's task, its vanilla baseline, a randomized and a lift variant, the
+spiking actor-critic and its spike-input variant (envs/franka/__init__.py registers them)."""
 
 import math
 
-from grasp_gym.envs.base.base_task_config import BaseTaskCfg, BaseTaskCfgPPO
+from grasp_gym.config.variants import variant
+from grasp_gym.envs.base.base_task_config import BaseTaskCfgPPO
 from grasp_gym.envs.franka.franka_base_config import FrankaBaseCfg
 from grasp_gym.modules.snn_config import SnnCfg
 
@@ -118,15 +120,10 @@ class FrankaGraspCfg(FrankaBaseCfg):
 SPIKING_MODEL = "grasp_gym.modules.spiking:SpikingModel"
 
 
-class LccSnnCfg(SnnCfg):
-    """The spiking network reading the observation through the paper's LCC latency code (spikes in)."""
-
-    encoder = "lcc"
-
-
 class FrankaGraspCfgPPO(BaseTaskCfgPPO):
     """PPO with the fully spiking actor and critic (one LIF layer of N1 = 256, N-LIF readout): each model's `snn`
-    section is the network's settings (SnnCfg), given to it whole."""
+    section is the network's settings (SnnCfg), given to it whole. The ANN baseline of the same depth (one hidden
+    ReLU layer of 256) is BaseTaskCfgPPO itself."""
 
     class actor(BaseTaskCfgPPO.actor):
         class_name = SPIKING_MODEL
@@ -136,18 +133,6 @@ class FrankaGraspCfgPPO(BaseTaskCfgPPO):
         class_name = SPIKING_MODEL
         snn = SnnCfg
         value_normalization = False  # the readout in units of the returns' running mean and std (docs/spiking.md)
-
-    class runner(BaseTaskCfgPPO.runner):
-        experiment_name = "franka_grasp_snn"
-        max_iterations = 1500
-
-
-class FrankaGraspAnnCfgPPO(BaseTaskCfgPPO):
-    """The ANN baseline with the same depth: one hidden ReLU layer of 256."""
-
-    class runner(BaseTaskCfgPPO.runner):
-        experiment_name = "franka_grasp_ann"
-        max_iterations = 1500
 
 
 class FrankaGraspVanillaCfg(FrankaGraspCfg):
@@ -167,89 +152,37 @@ class FrankaGraspVanillaCfg(FrankaGraspCfg):
             enabled = False
 
 
-class FrankaGraspSnnVanillaCfgPPO(FrankaGraspCfgPPO):
-    """The spiking actor-critic on the vanilla task, logged under its own experiment."""
-
-    class runner(FrankaGraspCfgPPO.runner):
-        experiment_name = "franka_grasp_snn_vanilla"
-
-
-class FrankaGraspSnnLccCfgPPO(FrankaGraspCfgPPO):
-    """Spikes in, as a chip takes them: both networks read the observation through the paper's LCC code."""
-
-    class actor(FrankaGraspCfgPPO.actor):
-        snn = LccSnnCfg
-
-    class critic(FrankaGraspCfgPPO.critic):
-        snn = LccSnnCfg
-
-    class runner(FrankaGraspCfgPPO.runner):
-        experiment_name = "franka_grasp_snn_lcc"
-
-
-class FrankaGraspAnnVanillaCfgPPO(FrankaGraspAnnCfgPPO):
-    """The ANN on the vanilla task, logged under its own experiment."""
-
-    class runner(FrankaGraspAnnCfgPPO.runner):
-        experiment_name = "franka_grasp_ann_vanilla"
-
-
-class FrankaLiftCfg(FrankaGraspCfg):
-    """Beyond the paper: the same task with a lift term, success = lifted."""
-
-    class rewards(FrankaGraspCfg.rewards):
-        class lift(FrankaGraspCfg.rewards.lift):
-            scale = 2.0
-
-
-class FrankaLiftCfgPPO(FrankaGraspCfgPPO):
-    """The spiking actor-critic on the lift task, logged under its own experiment."""
-
-    class runner(FrankaGraspCfgPPO.runner):
-        experiment_name = "franka_lift_snn"
-
-
-class CubeDomainRand(BaseTaskCfg.domain_rand):
-    """The *_dr tasks' ranges: they hold the held-out settings of docs/domain_randomization.md inside."""
-
-    enabled = True
-    geom_friction = {"left_pad": (0.4, 1.2), "right_pad": (0.4, 1.2), "cube_geom": (0.4, 1.2)}
-    body_mass = {"cube": (0.03, 0.6)}  # kg; the scene's cube: 0.1
-    box_size = {"cube_geom": (0.035, 0.065)}  # m of edge; the scene's: 0.05
-    actuator_gain = {f"actuator{i}": (0.8, 1.2) for i in range(1, 8)}
-    joint_damping = {f"joint{i}": (0.8, 1.2) for i in range(1, 8)}
-    action_delay = (0, 1)
-    # the grasp is found on the scene's cube first: the ranges widen over 100 iterations (24 steps each) while
-    # 30 % of the finished episodes grasp (with the full ranges from the start 1 seed of 3 learned)
-    ramp_from = 0.0
-    ramp_steps = 2400
-    ramp_success = 0.3
-
-
-class CubeSensorNoise(BaseTaskCfg.noise):
-    """Uniform noise on the actor's positions (m): a cube seen by a camera within +-5 mm."""
-
-    add_noise = True
-
-    class noise_scales:
-        grip_pos = 0.002
-        cube_pos = 0.005
-        delta = 0.005
-
-
 class FrankaGraspDrCfg(FrankaGraspCfg):
     """The grasp task on cubes of 3.5-6.5 cm, 0.03-0.6 kg, other frictions, arm gains and damping, a delay of up
     to one decision and noisy positions; the critic also sees the cube's edge."""
 
-    domain_rand = CubeDomainRand
-    noise = CubeSensorNoise
+    class domain_rand(FrankaGraspCfg.domain_rand):
+        # the held-out settings of docs/domain_randomization.md lie inside these ranges
+        enabled = True
+        geom_friction = {"left_pad": (0.4, 1.2), "right_pad": (0.4, 1.2), "cube_geom": (0.4, 1.2)}
+        body_mass = {"cube": (0.03, 0.6)}  # kg; the scene's cube: 0.1
+        box_size = {"cube_geom": (0.035, 0.065)}  # m of edge; the scene's: 0.05
+        actuator_gain = {f"actuator{i}": (0.8, 1.2) for i in range(1, 8)}
+        joint_damping = {f"joint{i}": (0.8, 1.2) for i in range(1, 8)}
+        action_delay = (0, 1)
+        # the grasp is found on the scene's cube first: the ranges widen over 100 iterations (24 steps each) while
+        # 30 % of the finished episodes grasp (with the full ranges from the start 1 seed of 3 learned)
+        ramp_from = 0.0
+        ramp_steps = 2400
+        ramp_success = 0.3
+
+    class noise(FrankaGraspCfg.noise):
+        add_noise = True  # uniform noise on the actor's positions (m): a cube seen by a camera within +-5 mm
+
+        class noise_scales(FrankaGraspCfg.noise.noise_scales):
+            cube_pos = 0.005
+            delta = 0.005
 
     class observations(FrankaGraspCfg.observations):
         critic = POLICY_TERMS + PRIVILEGED_TERMS + ["cube_size"]
 
 
-class FrankaGraspDrCfgPPO(FrankaGraspCfgPPO):
-    """The spiking actor-critic on the randomized grasp task, logged under its own experiment."""
-
-    class runner(FrankaGraspCfgPPO.runner):
-        experiment_name = "franka_grasp_snn_dr"
+# variants that differ from a config above in a field or two
+FRANKA_LIFT_CFG = variant(FrankaGraspCfg, {"rewards.lift.scale": 2.0})  # beyond the paper: success = lifted
+# spikes in, as a chip takes them: both networks read the observation through the paper's LCC latency code
+FRANKA_GRASP_LCC_PPO = variant(FrankaGraspCfgPPO, {"actor.snn.encoder": "lcc", "critic.snn.encoder": "lcc"})

@@ -1,6 +1,6 @@
-"""Configs of the pick task: the grasp task's configs with a goal in the air for the grasped cube."""
+"""Config of the pick task: the grasp task's config with a goal in the air for the grasped cube."""
 
-from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspAnnCfgPPO, FrankaGraspCfg, FrankaGraspCfgPPO
+from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspCfg
 
 # 18 actor inputs, the paper's N0: cube_pos of the grasp task (recoverable as grip_pos + delta) makes room for the
 # vector from the cube to the goal
@@ -43,31 +43,13 @@ class FrankaPickCfg(FrankaGraspCfg):
         static_joint_speed = 0.2  # rad/s: every arm joint slower than this counts as the arm at rest (ManiSkill3)
 
     class curriculum(FrankaGraspCfg.curriculum):
-        # the paper's two stages, with the new terms half-weighted while the grasp is learned
+        # the grasp task's two stages, with the new terms half-weighted while the grasp is learned
         stages = [
-            {
-                "until_step": 2000,
-                "weights": {"prox_align": 1.0, "grip_geom": 0.3, "task": 0.5, "pose": 1.0, "lift": 0.5, "goal": 0.5},
-            },
-            {
-                "until_step": None,
-                "weights": {"prox_align": 0.7, "grip_geom": 1.0, "task": 1.0, "pose": 0.5, "lift": 1.0, "goal": 1.0},
-            },
+            {**stage, "weights": {**stage["weights"], **added}}
+            for stage, added in zip(
+                FrankaGraspCfg.curriculum.stages, ({"lift": 0.5, "goal": 0.5}, {"lift": 1.0, "goal": 1.0})
+            )
         ]
 
     class viewer(FrankaGraspCfg.viewer):
         goal_marker_radius = 0.012  # m: the goal drawn as a sphere in play.py --video
-
-
-class FrankaPickCfgPPO(FrankaGraspCfgPPO):
-    """The paper's fully spiking actor-critic on the pick task, logged under its own experiment."""
-
-    class runner(FrankaGraspCfgPPO.runner):
-        experiment_name = "franka_pick_snn"
-
-
-class FrankaPickAnnCfgPPO(FrankaGraspAnnCfgPPO):
-    """The ANN baseline on the pick task, logged under its own experiment."""
-
-    class runner(FrankaGraspAnnCfgPPO.runner):
-        experiment_name = "franka_pick_ann"

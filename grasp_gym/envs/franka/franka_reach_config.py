@@ -1,5 +1,7 @@
-"""Configs of the example task franka_reach_snn: the Panda's configs with a target point, no cube."""
+"""Configs of the example task franka_reach_snn: the Panda's config with a target point, no cube, and the grasp
+task's train config."""
 
+from grasp_gym.config.variants import variant
 from grasp_gym.envs.franka.franka_base_config import FrankaBaseCfg
 from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspCfgPPO
 
@@ -33,9 +35,5 @@ class FrankaReachCfg(FrankaBaseCfg):
         reach_tolerance = 0.02  # m: within this of the target counts as reached
 
 
-class FrankaReachCfgPPO(FrankaGraspCfgPPO):
-    """The grasp task's fully spiking actor-critic and PPO settings, logged under its own experiment."""
-
-    class runner(FrankaGraspCfgPPO.runner):
-        experiment_name = "franka_reach_snn"
-        max_iterations = 300
+# the grasp task's fully spiking actor-critic and PPO settings, for 300 iterations: a reach needs no 1500
+FRANKA_REACH_PPO = variant(FrankaGraspCfgPPO, {"runner.max_iterations": 300})

@@ -13,11 +13,12 @@ from rsl_rl.runners import OnPolicyRunner
 from tensordict import TensorDict
 
 from grasp_gym.config import apply_overrides
-from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspCfg, FrankaGraspSnnLccCfgPPO
+from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspCfg
 from grasp_gym.modules.encoders import LatencyEncoder, lcc_encode, lcc_spike_times
 from grasp_gym.modules.network import SpikingNetwork
 from grasp_gym.modules.neurons import LIFNeurons, NLIFNeurons, SurrogateSpike
 from grasp_gym.modules.spiking import SpikingModel
+from grasp_gym.registry import task_registry
 from grasp_gym.rl.runner_cfg import train_cfg_to_runner_dict
 
 SNN = "grasp_gym.modules.spiking:SpikingModel"
@@ -175,7 +176,7 @@ def _rollout_and_update(alg: PPO, env: _RandomEnv, steps: int) -> dict:
 
 
 def test_lcc_bounds_set_on_the_command_line_reach_both_encoders():
-    train_cfg = FrankaGraspSnnLccCfgPPO()
+    train_cfg = task_registry.get_cfgs("franka_grasp_snn_lcc")[1]
     overrides = ["actor.snn.encoder_low=-1.5", "actor.snn.encoder_high=1", "critic.snn.encoder_low=-2"]
     overrides += ["actor.hidden_dims=[8]", "critic.hidden_dims=[8]"]  # small networks: the bounds are width-free
     apply_overrides(FrankaGraspCfg(), train_cfg, ["train." + item for item in overrides])

@@ -85,3 +85,21 @@ def test_one_training_iteration(tmp_path):
     runner.learn(num_learning_iterations=1)
     (run,) = tmp_path.iterdir()
     assert (run / "model_0.pt").is_file() and train_cfg.runner.experiment_name == TASK
+
+
+def test_the_curriculum_is_the_grasp_tasks_with_the_pick_terms_added():
+    from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspCfg
+    from grasp_gym.envs.franka.franka_pick_config import FrankaPickCfg
+
+    stages = FrankaPickCfg().curriculum.stages
+    assert stages == [
+        {
+            "until_step": 2000,
+            "weights": {"prox_align": 1.0, "grip_geom": 0.3, "task": 0.5, "pose": 1.0, "lift": 0.5, "goal": 0.5},
+        },
+        {
+            "until_step": None,
+            "weights": {"prox_align": 0.7, "grip_geom": 1.0, "task": 1.0, "pose": 0.5, "lift": 1.0, "goal": 1.0},
+        },
+    ]
+    assert "lift" not in FrankaGraspCfg.curriculum.stages[0]["weights"]  # the grasp task's stages left alone
