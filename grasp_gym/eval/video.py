@@ -11,8 +11,6 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from grasp_gym.sim.markers import add_sphere
-
 # mujoco reads MUJOCO_GL once, when it is first imported: select_gl_backend() must run before that, so this
 # module imports mujoco only inside its functions.
 GL_BACKENDS = ("egl", "osmesa")  # headless ones: EGL (GPU driver or Mesa), then OSMesa (CPU, libosmesa6)
@@ -104,6 +102,8 @@ class WorldRenderer:
 
     def _add_sphere(self, pos, radius: float, rgba) -> None:
         """A sphere in the scene about to be rendered (visual only: the physics never sees it)."""
+        from grasp_gym.sim.markers import add_sphere  # here: the grasp_gym.sim package imports mujoco
+
         add_sphere(self.mujoco, self.renderer.scene, pos, radius, rgba)
 
     def close(self) -> None:

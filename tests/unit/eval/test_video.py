@@ -58,3 +58,15 @@ def test_the_frame_of_the_decision_that_ends_an_episode_shows_how_it_ended(tmp_p
     last, before = frames[-1], frames[-2]
     step_apart, reset_apart = np.abs(last - before).mean(), np.abs(last - next_start).mean()
     assert reset_apart > 4 * step_apart, (step_apart, reset_apart)
+
+
+def test_importing_the_video_module_leaves_mujoco_unimported():
+    """select_gl_backend must run before mujoco is imported (it reads MUJOCO_GL once): play.py imports this module
+    first, and the tests' conftest chooses the backend through it."""
+    import subprocess
+    import sys
+
+    code = "import sys; import grasp_gym.eval.video; print('mujoco' in sys.modules)"
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert p.stdout.split() == ["False"]
