@@ -2,6 +2,7 @@
 
     args = parse_args(EXTRA_FLAGS, argv)          # argparse only: nothing heavy imported yet
     env_cfg, train_cfg = configs_for(args)        # the task's configs with the command line applied, checked
+    env_cfg, train_cfg = configs_for(args, play=True)   # the same, from the task's play env config
 
 Library code never builds a command line: it takes configs (grasp_gym/registry.py).
 """
@@ -176,16 +177,16 @@ def apply_args(args: argparse.Namespace, env_cfg, train_cfg, trains: bool = True
     check_numbers(env_cfg, train_cfg)  # a NaN scale or a negative dt fails here, before anything is built
 
 
-def configs_for(args: argparse.Namespace, trains: bool = True) -> tuple:
+def configs_for(args: argparse.Namespace, trains: bool = True, play: bool = False) -> tuple:
     """(env_cfg, train_cfg) of args.task with the command line applied (trains: the script trains, so its CPU line
-    names the iterations); also shows or hides warp's info lines."""
+    names the iterations; play: the task's play env config, which evaluates); also shows or hides warp's info lines."""
     import grasp_gym.envs  # noqa: F401  (registers the tasks)
     from grasp_gym.registry import task_registry
     from grasp_gym.sim import set_warp_verbose
 
     set_warp_verbose(args.verbose)
-    env_cfg, train_cfg = task_registry.get_cfgs(args.task)
-    apply_args(args, env_cfg, train_cfg, trains)
+    env_cfg, train_cfg = task_registry.get_cfgs(args.task, play=play)
+    apply_args(args, env_cfg, train_cfg, trains and not play)
     return env_cfg, train_cfg
 
 

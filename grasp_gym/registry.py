@@ -1,9 +1,10 @@
-"""TaskRegistry: task name -> (task class, env config, train config), and the env and rsl-rl runner built from them.
+"""TaskRegistry: task name -> (task class, env config, train config, play env config), and the env and rsl-rl runner
+built from them.
 
 The registry takes finished configs and a device; it never reads a command line (grasp_gym/cli.py does that once,
 for the scripts). A library user writes::
 
-    env_cfg, train_cfg = task_registry.get_cfgs("franka_grasp_snn")
+    env_cfg, train_cfg = task_registry.get_cfgs("franka_grasp_snn")   # play=True: the env config play evaluates
     env_cfg.env.num_envs = 16
     train_cfg.seed = set_seed(train_cfg.seed)
     env = task_registry.make_env("franka_grasp_snn", env_cfg, device="cpu")
@@ -18,22 +19,25 @@ from rsl_rl.utils import resolve_callable
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.config.fields import fresh_copy
+from grasp_gym.config.play_variant import play_variant
 from grasp_gym.cpu_threads import use_cpu_threads
 from grasp_gym.rl.run_folder import write_run_folder
 from grasp_gym.rl.runner_cfg import train_cfg_to_runner_dict
 
 
 class TaskRegistry:
-    """Registry of task names with their task class and config classes (legged_gym's task_registry)."""
+    """Registry of task names with their task class and configs (legged_gym's task_registry, mjlab's play configs)."""
 
     def __init__(self) -> None:
         self.task_classes: dict[str, type] = {}
         self.env_cfgs: dict[str, object] = {}
         self.train_cfgs: dict[str, object] = {}
+        self.play_env_cfgs: dict[str, object] = {}
 
-    def register(self, name: str, task_class: type, env_cfg, train_cfg) -> None:
-        """Register a task name; the configs may be classes or instances. A train config whose
-        runner.experiment_name is None logs under the task's name."""
+    def register(self, name: str, task_class: type, env_cfg, train_cfg, play_env_cfg=None) -> None:
+        """Register a task name; the configs may be classes or instances. play_env_cfg is the env config that play
+        evaluates with (default: play_variant(env_cfg)). A train config whose runner.experiment_name is None logs
+        under the task's name."""
         if not isinstance(name, str) or not name:
             raise ValueError(f"task name must be a non-empty string, got {name!r}")
         if not inspect.isclass(task_class):
@@ -41,6 +45,7 @@ class TaskRegistry:
         if name in self.task_classes and (task_class, env_cfg, train_cfg) != self._entry(name):
             raise ValueError(f"task '{name}' is already registered with other classes")
         self.task_classes[name], self.env_cfgs[name], self.train_cfgs[name] = task_class, env_cfg, train_cfg
+        self.play_env_cfgs[name] = play_variant(env_cfg) if play_env_cfg is None else play_env_cfg
 
     def _entry(self, name: str) -> tuple:
         """The registered (task_class, env_cfg, train_cfg) of name."""
@@ -62,11 +67,11 @@ class TaskRegistry:
         self._check_name(name)
         return self.task_classes[name]
 
-    def get_cfgs(self, name: str) -> tuple:
-        """Fresh (env_cfg, train_cfg) instances of the task name. The train config's runner.experiment_name is the
-        task's name where the config leaves it None."""
+    def get_cfgs(self, name: str, play: bool = False) -> tuple:
+        """Fresh (env_cfg, train_cfg) instances of the task name; play: its play env config. The train config's
+        runner.experiment_name is the task's name where the config leaves it None."""
         self._check_name(name)
-        env_cfg = fresh_copy(self.env_cfgs[name])
+        env_cfg = fresh_copy((self.play_env_cfgs if play else self.env_cfgs)[name])
         train_cfg = fresh_copy(self.train_cfgs[name])
         if train_cfg.runner.experiment_name is None:
             train_cfg.runner.experiment_name = name

@@ -49,7 +49,7 @@ def main(argv=None) -> int:
 def run(args) -> int:
     """Build the task's env once, then check every checkpoint on it."""
     from grasp_gym import cli
-    from grasp_gym.envs.base.domain_rand import evaluation_ranges
+    from grasp_gym.config.play_variant import evaluation_settings
     from grasp_gym.lab.nir_check import closed_loop
     from grasp_gym.paths import log_root, refuse_existing
     from grasp_gym.registry import task_registry
@@ -58,8 +58,7 @@ def run(args) -> int:
     path = os.path.join(out_dir, "nir_closed_loop.json")
     refuse_existing([path], args.force)
     env_cfg, train_cfg = cli.configs_for(args, trains=False)
-    env_cfg.sim.compile_env_step = False  # a few thousand steps do not repay the compilation
-    evaluation_ranges(env_cfg.domain_rand)  # a randomized task is checked on its full ranges, not its ramp
+    evaluation_settings(env_cfg)  # the step not compiled, a randomized task checked on its full ranges
     env = task_registry.make_env(args.task, env_cfg, args.sim_device)
     results = []
     for k, checkpoint in enumerate(args.checkpoints):

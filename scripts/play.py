@@ -7,10 +7,12 @@
     python scripts/play.py --task=franka_grasp_snn --load_run RUN --curve   # every checkpoint of the run
 
 Runs are looked up in $GRASP_GYM_LOG_DIR/<experiment_name>/ (default: the repo's logs/): the run whose last
-checkpoint is newest and its highest checkpoint, unless named. The policy acts deterministically (the actor's mean
-action). Without --headless a window shows env 0 (--viewer_env N) at real time: Space pauses, Right steps, F runs
-fast. Outputs go beside the checkpoint (a checkpoint in a tracked folder of the repo, such as pretrained/: under
-logs/play/ instead), or into --out; a file that exists is replaced only with --force.
+checkpoint is newest and its highest checkpoint, unless named. The env is the task's play variant
+(grasp_gym/config/play_variant.py: 1000 worlds on a GPU, the step not compiled, domain randomization from its full
+ranges), the command line on top. The policy acts deterministically (the actor's mean action). Without --headless
+a window shows env 0 (--viewer_env N) at real time: Space pauses, Right steps, F runs fast. Outputs go beside the
+checkpoint (a checkpoint in a tracked folder of the repo, such as pretrained/: under logs/play/ instead), or into
+--out; a file that exists is replaced only with --force.
 """
 
 import json
@@ -23,7 +25,6 @@ from grasp_gym.eval.video import select_gl_backend
 from grasp_gym.paths import outputs_beside, refuse_existing
 
 PLAY_EPISODES = 1000  # episodes evaluated on a GPU; on the CPU one per env (env.cpu_num_envs), under a minute
-PLAY_NUM_ENVS = 1000  # worlds on a GPU; on the CPU the task's env.cpu_num_envs caps it (config/device_defaults.py)
 
 PLAY_PARAMETERS = [
     {
@@ -151,7 +152,6 @@ def play(args) -> dict | None:
         raise ValueError("--curve evaluates every checkpoint: it cannot go with --no_eval")
     progress = not args.no_progress
     backend = select_gl_backend() if args.video else None  # before anything imports mujoco
-    from grasp_gym.envs.base.domain_rand import evaluation_ranges
     from grasp_gym.eval.evaluation import evaluate_policy, format_table
     from grasp_gym.eval.export import export_policy
     from grasp_gym.eval.video import make_renderer, record_video
@@ -159,7 +159,7 @@ def play(args) -> dict | None:
     from grasp_gym.seeding import set_seed
 
     episodes_given, num_envs_given = args.episodes is not None, args.num_envs is not None
-    env_cfg, train_cfg = cli.configs_for(args, trains=False)
+    env_cfg, train_cfg = cli.configs_for(args, play=True)  # the task's play variant, the command line on top
     path = cli.checkpoint_to_load(args, train_cfg)
     stem = os.path.splitext(os.path.basename(path))[0] + (f"_{args.quantize}" if args.quantize else "")
     on_cpu = str(args.sim_device).startswith("cpu")
@@ -168,12 +168,7 @@ def play(args) -> dict | None:
     outputs = planned_outputs(args, outputs_beside(path, args.out), stem, args.episodes, formats)
     if num_envs_given and env_cfg.env.num_envs > args.episodes:
         print(f"[play] --num_envs {env_cfg.env.num_envs} > --episodes {args.episodes}: using {args.episodes} envs")
-    env_cfg.env.num_envs = min(env_cfg.env.num_envs if (num_envs_given or on_cpu) else PLAY_NUM_ENVS, args.episodes)
-    # an evaluation steps a few thousand times at most: ~0.5 ms saved a step does not repay ~25 s of compiling the
-    # step on a fresh GPU (docs/performance.md); --set sim.compile_env_step=true still asks for it
-    if not any(item.startswith("sim.compile_env_step=") for item in args.overrides):
-        env_cfg.sim.compile_env_step = False
-    evaluation_ranges(env_cfg.domain_rand)  # a ramp is for training: play draws from the task's full ranges
+    env_cfg.env.num_envs = min(env_cfg.env.num_envs, args.episodes)
     set_seed(train_cfg.seed)  # the same episodes at every call
     env = task_registry.make_env(args.task, env_cfg, args.sim_device, args.headless)
     if args.video:

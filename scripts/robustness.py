@@ -60,7 +60,7 @@ def evaluate_settings(args) -> list:
     """One env per setting; every checkpoint evaluated on each. Returns one row per (checkpoint, setting)."""
     from grasp_gym import cli
     from grasp_gym.config import apply_overrides
-    from grasp_gym.envs.base.domain_rand import evaluation_ranges
+    from grasp_gym.config.play_variant import evaluation_settings
     from grasp_gym.eval.evaluation import evaluate_policy
     from grasp_gym.registry import task_registry
 
@@ -69,8 +69,7 @@ def evaluate_settings(args) -> list:
         env_cfg, train_cfg = cli.configs_for(args, trains=False)
         overrides = {**NOMINAL, **SETTINGS[name]}
         apply_overrides(env_cfg, None, [f"{k}={v!r}" for k, v in overrides.items()])
-        evaluation_ranges(env_cfg.domain_rand)
-        env_cfg.sim.compile_env_step = False
+        evaluation_settings(env_cfg)
         env = task_registry.make_env(args.task, env_cfg, args.sim_device)
         for checkpoint in args.checkpoints:
             runner = task_registry.make_runner(env, train_cfg, None, args.rl_device, task=args.task)

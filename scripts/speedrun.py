@@ -74,7 +74,7 @@ def speedrun(args) -> dict:
     clock.lap("import_torch", sync=False)
     import grasp_gym.envs  # noqa: F401  (registers the tasks)
     from grasp_gym import cli
-    from grasp_gym.envs.base.domain_rand import evaluation_ranges
+    from grasp_gym.config.play_variant import PLAY_NUM_ENVS
     from grasp_gym.paths import log_root, refuse_existing
     from grasp_gym.registry import task_registry
     from grasp_gym.seeding import set_seed
@@ -92,11 +92,11 @@ def speedrun(args) -> dict:
     checkpoint = os.path.join(log_root(), "speedrun", os.path.basename(path)[: -len(".json")] + ".pt")
     refuse_existing([path], args.force)
     metric = f"{args.metric}_rate"
-    eval_cfg = task_registry.get_cfgs(args.task)[0]
-    cli.apply_args(args, eval_cfg, task_registry.get_cfgs(args.task)[1])  # the same --set overrides
-    eval_cfg.env.num_envs = min(args.eval_episodes, 1000)
-    evaluation_ranges(eval_cfg.domain_rand)  # training may ramp its randomization; the evaluation draws all of it
-    eval_cfg.sim.compile_env_step = False  # a few hundred steps do not repay the compilation
+    # the evaluations run on the task's play env config (the step not compiled, domain randomization from its full
+    # ranges while training may ramp it), with the same --set overrides
+    eval_cfg = task_registry.get_cfgs(args.task, play=True)[0]
+    cli.apply_args(args, eval_cfg, task_registry.get_cfgs(args.task)[1])
+    eval_cfg.env.num_envs = min(args.eval_episodes, PLAY_NUM_ENVS)
     train_cfg.seed = set_seed(train_cfg.seed)
     clock.lap("configs")
     env = task_registry.make_env(args.task, env_cfg, args.sim_device)

@@ -13,6 +13,8 @@ from grasp_gym.rl.distributed import configure_distributed
 from grasp_gym.rl.run_folder import new_run_dir
 from grasp_gym.seeding import rank_seed, set_seed
 
+TRAINING_ONLY = ("train.", "domain_rand.ramp_")  # --set items that the closing play command leaves out
+
 TRAIN_FLAGS = [
     {
         "name": "--distributed",
@@ -67,7 +69,8 @@ def next_steps(args, model_path: str) -> str:
     command = ["python", "scripts/play.py", f"--task={args.task}", f"--checkpoint_path={shlex.quote(model_path)}"]
     if str(args.sim_device).startswith("cpu") and torch.cuda.is_available():
         command.append("--sim_device=cpu")
-    command += [f"--set {shlex.quote(item)}" for item in args.overrides if not item.startswith("train.")]
+    # the train config and a ramp are training's: play evaluates the task's full ranges (its play variant)
+    command += [f"--set {shlex.quote(item)}" for item in args.overrides if not item.startswith(TRAINING_ONLY)]
     return f"[train] done: the policy is {model_path}\n[train] next, evaluate it: {' '.join(command)}"
 
 

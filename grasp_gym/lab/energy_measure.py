@@ -28,7 +28,7 @@ def _load_policy(
 
     num_envs None: the task's own (on the CPU its cpu_num_envs)."""
     from grasp_gym.config.device_defaults import fit_to_device
-    from grasp_gym.envs.base.domain_rand import evaluation_ranges
+    from grasp_gym.config.play_variant import evaluation_settings
     from grasp_gym.modules.spiking import SpikingModel
     from grasp_gym.registry import task_registry
 
@@ -37,8 +37,7 @@ def _load_policy(
     fit_to_device(env_cfg, None, device)
     if num_envs is not None:
         env_cfg.env.num_envs = num_envs
-    env_cfg.sim.compile_env_step = False  # a few hundred decisions do not repay ~25 s of compiling the step
-    evaluation_ranges(env_cfg.domain_rand)  # a randomized task is measured on its full ranges, not its ramp
+    evaluation_settings(env_cfg)  # the step not compiled, a randomized task measured on its full ranges
     env = task_registry.make_env(task, env_cfg, device)
     runner = task_registry.make_runner(env, train_cfg, None, device)
     runner.load(path, map_location=device)  # a checkpoint trained on a GPU, measured on the CPU

@@ -35,6 +35,8 @@ def first_run(log_dir):
         "first",
         "--set",
         SHORT,
+        "--set",
+        "domain_rand.ramp_from=1.0",  # a ramp setting (here the default): training's, so the closing play line drops it
         log_dir=log_dir,
     )
     assert p.returncode == 0, p.stderr[-3000:]

@@ -7,7 +7,9 @@ import pytest
 import yaml
 from small_configs import ChildCfg, SmallPPO, small_env
 
+from grasp_gym.config.play_variant import PLAY_NUM_ENVS
 from grasp_gym.envs.base.base_task_config import BaseTaskCfg, BaseTaskCfgPPO
+from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspDrCfg
 from grasp_gym.envs.franka.franka_reach import FrankaReach
 from grasp_gym.envs.franka.franka_reach_config import FrankaReachCfg
 from grasp_gym.registry import TaskRegistry, task_registry
@@ -134,3 +136,20 @@ def test_the_built_in_tasks_log_under_the_names_they_always_had():
     lcc = task_registry.get_cfgs("franka_grasp_snn_lcc")[1]
     assert (lcc.actor.snn.encoder, lcc.critic.snn.encoder) == ("lcc", "lcc")
     assert task_registry.get_cfgs("franka_grasp_snn")[1].actor.snn.encoder == "direct"  # the variant left it alone
+
+
+def test_play_gets_the_play_variant_of_the_env_config():
+    reg = TaskRegistry()
+    reg.register("dr", FrankaReach, FrankaGraspDrCfg, SmallPPO)
+    own = FrankaReachCfg()
+    own.env.num_envs = 5
+    reg.register("own", FrankaReach, FrankaReachCfg, SmallPPO, play_env_cfg=own)
+    train, play = reg.get_cfgs("dr")[0], reg.get_cfgs("dr", play=True)[0]
+    assert (train.env.num_envs, train.sim.compile_env_step) == (8192, "auto")
+    assert (train.domain_rand.ramp_from, train.domain_rand.ramp_steps) == (0.0, 2400)
+    assert (play.env.num_envs, play.sim.compile_env_step) == (PLAY_NUM_ENVS, False)
+    assert (play.domain_rand.ramp_from, play.domain_rand.ramp_steps) == (1.0, 0)  # the full ranges
+    assert play.domain_rand.body_mass == train.domain_rand.body_mass  # the rest as trained
+    play.env.num_envs = 3
+    assert reg.get_cfgs("dr", play=True)[0].env.num_envs == PLAY_NUM_ENVS  # a fresh copy per call
+    assert reg.get_cfgs("own", play=True)[0].env.num_envs == 5 and own.env.num_envs == 5

@@ -37,11 +37,6 @@ def per_world_fields(cfg) -> tuple:
     return tuple(sorted(names))
 
 
-def evaluation_ranges(cfg) -> None:
-    """Switch a domain_rand section's ramp off: an evaluation draws from the task's full ranges."""
-    cfg.ramp_from, cfg.ramp_steps = 1.0, 0
-
-
 def _checked_range(path: str, value, positive: bool = False, integer: bool = False) -> tuple:
     """(low, high) of one config range, or a ValueError naming the field."""
     try:

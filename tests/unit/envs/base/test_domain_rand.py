@@ -12,7 +12,7 @@ import warp as wp
 from helpers import make_cpu_env
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
-from grasp_gym.envs.base.domain_rand import DomainRandomizer, evaluation_ranges
+from grasp_gym.envs.base.domain_rand import DomainRandomizer
 
 TASK = "franka_grasp_snn_dr"
 NUM_ENVS = 4
@@ -332,7 +332,7 @@ def test_the_dr_task_ramps_in_training_and_evaluations_draw_its_full_ranges(dr_e
     cfg = task_registry.get_cfgs(TASK)[0].domain_rand
     training = DomainRandomizer(cfg, dr_env.sim, NUM_ENVS, 7, torch.device("cpu"))
     assert training.ramping and float(training.strength) == 0.0
-    evaluation_ranges(cfg)
+    cfg = task_registry.get_cfgs(TASK, play=True)[0].domain_rand  # the play variant: the full ranges
     evaluation = DomainRandomizer(cfg, dr_env.sim, NUM_ENVS, 7, torch.device("cpu"))
     assert not evaluation.ramping and evaluation.log() == {}
     evaluation.resample(torch.ones(NUM_ENVS, dtype=torch.bool))  # anywhere in the task's range, not at the scene's
