@@ -57,13 +57,6 @@ SPEEDRUN_FLAGS = [
 ]
 
 
-def card_name(device: str) -> str:
-    """The GPU's name (or 'cpu')."""
-    import torch
-
-    return torch.cuda.get_device_name(torch.device(device)) if str(device).startswith("cuda") else "cpu"
-
-
 def speedrun(args) -> dict:
     """Build, warm up, train with evaluations, evaluate the final policy; returns the result dict."""
     import torch
@@ -75,6 +68,7 @@ def speedrun(args) -> dict:
     import grasp_gym.envs  # noqa: F401  (registers the tasks)
     from grasp_gym import cli
     from grasp_gym.config.play_variant import PLAY_NUM_ENVS
+    from grasp_gym.lab.card import card_name, card_slug
     from grasp_gym.paths import log_root, refuse_existing
     from grasp_gym.registry import task_registry
     from grasp_gym.seeding import set_seed
@@ -83,10 +77,9 @@ def speedrun(args) -> dict:
     clock.lap("cuda_init")  # the first device sync creates the CUDA context (nothing on the CPU)
     card = card_name(args.sim_device)
     env_cfg, train_cfg = cli.configs_for(args)
-    slug = "-".join(card.lower().replace("nvidia", " ").split())
     out_dir = args.out or os.path.join(log_root(), "speedrun")
     weights = "" if args.weights_seed is None else f"_weights{args.weights_seed}"
-    name = f"{datetime.date.today().isoformat()}_{slug}_{args.task}_seed{train_cfg.seed}{weights}.json"
+    name = f"{datetime.date.today().isoformat()}_{card_slug(card)}_{args.task}_seed{train_cfg.seed}{weights}.json"
     path = os.path.join(out_dir, name)
     # the policy stays under the log root even when --out is a tracked folder (benchmarks/): no .pt is published
     checkpoint = os.path.join(log_root(), "speedrun", os.path.basename(path)[: -len(".json")] + ".pt")

@@ -15,6 +15,7 @@ import tempfile
 import time
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
+from grasp_gym.lab.card import card_name
 from grasp_gym.lab.provenance import git_commit
 from grasp_gym.lab.run_logs import scalar_rows, write_csv
 from grasp_gym.paths import log_root
@@ -152,9 +153,7 @@ def evaluate_all(args, collected: dict, concurrent: int) -> dict:
     """play.py's evaluator on every collected run, args.parallel at once; eval.json + meta.json beside the copies.
 
     Returns the run folders whose evaluation succeeded, keyed by (task, seed)."""
-    import torch
-
-    card = torch.cuda.get_device_name(0) if torch.cuda.is_available() else "cpu"
+    card = card_name()
     pending, evaluated = list(collected.items()), {}
     while pending:
         batch, pending = pending[: args.parallel], pending[args.parallel :]

@@ -8,6 +8,7 @@ import datetime
 import json
 import os
 
+from grasp_gym.lab.card import card_slug
 from grasp_gym.lab.seed_stats import aggregate, wilson_interval
 from grasp_gym.paths import log_root, refuse_existing
 
@@ -15,11 +16,6 @@ THRESHOLDS = {"0.5": "50", "0.9": "90", "0.95": "95"}  # the seeds JSON's key ->
 SPEEDRUN_KEYS = ("task", "seed", "card", "metric", "points", "time_to", "iterations", "final")
 # what makes runs one recipe: a sweep mixing them would aggregate different experiments
 SAME_IN_EVERY_RUN = ("task", "card", "metric", "num_envs", "overrides")
-
-
-def card_slug(card: str) -> str:
-    """'NVIDIA H200' -> 'h200', as speedrun.py names its files."""
-    return "-".join(card.lower().replace("nvidia", " ").split())
 
 
 def default_out(card: str) -> str:

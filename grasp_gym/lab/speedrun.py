@@ -11,6 +11,7 @@ import time
 import torch
 
 from grasp_gym.eval.evaluation import evaluate_policy
+from grasp_gym.lab.run_logs import first_reaching
 
 THRESHOLDS = (0.5, 0.9, 0.95)
 
@@ -62,11 +63,6 @@ def evaluate_fixed(eval_env, runner, episodes: int, seed: int) -> dict:
         result = evaluate_policy(eval_env, policy, episodes, progress=False)
     runner.alg.train_mode()
     return result
-
-
-def first_reaching(points: list, metric: str, threshold: float) -> dict | None:
-    """The first evaluation point whose success rate is at or above threshold (None if none is)."""
-    return next((p for p in points if p[metric] >= threshold), None)
 
 
 def next_chunk(chunk: int, iterations_left: int, seconds_left: float, s_per_iteration: float | None) -> int:
@@ -137,7 +133,7 @@ def train_with_evaluations(
             break
     reached = {}
     for threshold in THRESHOLDS:
-        hit = first_reaching(points, metric, threshold)
+        hit = first_reaching(points, metric, threshold, window=1)  # the first evaluation at or above it
         reached[f"{int(round(100 * threshold))}"] = (
             None if hit is None else {k: hit[k] for k in ("iteration", "env_steps", "train_s", "process_s")}
         )

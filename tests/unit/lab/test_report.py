@@ -32,6 +32,11 @@ def test_rows_wall_clock_and_threshold(tmp_path):
     # mean of the last 2 values reaches 0.7 at iteration 4 ((0.6 + 0.8) / 2)
     assert first_reaching(rows, "Success/grasp", 0.7, window=2)["iteration"] == 4
     assert first_reaching(rows, "Success/grasp", 0.95, window=2) is None
+    # window 1: the first row at or above it, as a speedrun times its evaluation points
+    points = [{"iteration": i, "reach_rate": r} for i, r in enumerate([0.2, 0.95, 0.5, 0.97])]
+    assert first_reaching(points, "reach_rate", 0.9, window=1)["iteration"] == 1
+    assert first_reaching(points, "reach_rate", 0.96, window=1)["iteration"] == 3
+    assert first_reaching(points, "reach_rate", 0.99, window=1) is None
     write_csv(rows, str(tmp_path / "s.csv"))
     back = read_csv(str(tmp_path / "s.csv"))
     assert back[4]["Success/grasp"] == rows[4]["Success/grasp"] and back[4]["Success/lift"] is None
