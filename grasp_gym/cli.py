@@ -1,6 +1,7 @@
 """The scripts' command line: one parser (legged_gym's flags plus --set), applied to a task's configs once.
 
     args = parse_args(EXTRA_FLAGS, argv)          # argparse only: nothing heavy imported yet
+    args = parse_flags(FLAGS, argv, check=fill)   # a script's own flags only (benchmark.py; parse_modes: experiment.py)
     env_cfg, train_cfg = configs_for(args)        # the task's configs with the command line applied, checked
     env_cfg, train_cfg = configs_for(args, play=True)   # the same, from the task's play env config
 
@@ -137,13 +138,46 @@ def parse_args(extra: list[dict] | None = None, argv: list[str] | None = None) -
         metavar="SECTION.FIELD=VALUE",
         help="override a config field (train.* for the train cfg)",
     )
-    for param in extra or []:
-        kwargs = {k: v for k, v in param.items() if k != "name"}
-        parser.add_argument(param["name"], **kwargs)
+    _add_flags(parser, extra or [])
     args = parser.parse_args(argv)
     if args.rl_device is None:
         args.rl_device = args.sim_device  # one device unless asked otherwise
     return args
+
+
+def _add_flags(parser: argparse.ArgumentParser, flags: list[dict]) -> None:
+    """Add flags ({"name": "--flag", **add_argument kwargs}) to parser."""
+    for param in flags:
+        parser.add_argument(param["name"], **{k: v for k, v in param.items() if k != "name"})
+
+
+def _parsed(parser: OneLineParser, argv, check) -> argparse.Namespace:
+    """parser's Namespace of argv; check(args) may fill in defaults and raise ValueError, the parser's error."""
+    args = parser.parse_args(argv)
+    if check is not None:
+        try:
+            check(args)
+        except ValueError as err:
+            parser.error(str(err))
+    return args
+
+
+def parse_flags(flags: list[dict], argv: list[str] | None = None, description: str = "", check=None):
+    """Parse only the given flags (a script whose flags are not a task run's, e.g. benchmark.py); check(args), if
+    given, completes and checks them: its ValueError is a one-line error, exit 2."""
+    parser = OneLineParser(description=description)
+    _add_flags(parser, flags)
+    return _parsed(parser, argv, check)
+
+
+def parse_modes(modes: dict, argv: list[str] | None = None, description: str = "", check=None):
+    """Parse a mode and its flags, {mode: (help, flags)} (experiment.py run / report / sweep / ...): the mode in
+    args.mode; check(args) as for parse_flags."""
+    parser = OneLineParser(description=description)
+    sub = parser.add_subparsers(dest="mode", required=True)
+    for mode, (text, flags) in modes.items():
+        _add_flags(sub.add_parser(mode, help=text), flags)
+    return _parsed(parser, argv, check)
 
 
 def apply_args(args: argparse.Namespace, env_cfg, train_cfg, trains: bool = True) -> None:

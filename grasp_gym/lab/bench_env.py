@@ -1,4 +1,5 @@
-"""env.step measurements of scripts/benchmark.py: physics ceiling, recorded and eager steps, step parts, soak.
+"""env.step measurements of scripts/benchmark.py: the env measured, physics ceiling, recorded and eager steps, step
+parts, soak.
 
 Every timing excludes a warm-up and reports the median of repeats between device syncs.
 """
@@ -12,6 +13,19 @@ import time
 import mujoco_warp as mjw
 import torch
 import warp as wp
+
+
+def task_env(task: str, num_envs: int, device: str, overrides=()) -> tuple:
+    """(env, train_cfg) of a registered task with num_envs worlds on device and the --set overrides
+    ("section.field=value"), as benchmark.py and profile_step.py measure it."""
+    import grasp_gym.envs  # noqa: F401  (registers the tasks)
+    from grasp_gym.config.overrides import apply_overrides
+    from grasp_gym.registry import task_registry
+
+    env_cfg, train_cfg = task_registry.get_cfgs(task)
+    env_cfg.env.num_envs = num_envs
+    apply_overrides(env_cfg, train_cfg, list(overrides))
+    return task_registry.make_env(task, env_cfg, device), train_cfg
 
 
 def sync(device) -> None:

@@ -6,7 +6,7 @@ import pytest
 import torch
 from small_configs import ChildCfg, SmallPPO
 
-from grasp_gym.cli import apply_args, checkpoint_to_load, parse_args, parse_device
+from grasp_gym.cli import apply_args, checkpoint_to_load, parse_args, parse_device, parse_flags, parse_modes
 
 
 def cpu_args(*argv):
@@ -41,6 +41,31 @@ def test_flags_and_extra_flags(capsys):
             parse_args(argv=bad)
         assert exc.value.code == 2
     assert "--sim_device" in capsys.readouterr().err  # argparse-style one-line error names the flag
+
+
+def _at_most(args):
+    """A check of parse_flags: fills in a default, refuses a value."""
+    args.size = 4 if args.size is None else args.size
+    if args.size > 10:
+        raise ValueError(f"--size {args.size} is more than 10")
+
+
+def test_a_scripts_own_flags_and_modes_with_their_check(capsys):
+    flags = [{"name": "--size", "type": int, "default": None}, {"name": "--out", "default": "x"}]
+    args = parse_flags(flags, ["--out", "y"], check=_at_most)
+    assert (args.size, args.out) == (4, "y") and not hasattr(args, "task")  # only its own flags
+    modes = {"grow": ("make it bigger", flags), "show": ("print it", [{"name": "--wide", "action": "store_true"}])}
+    assert parse_modes(modes, ["show", "--wide"]).wide and parse_modes(modes, ["grow"], check=_at_most).size == 4
+    for call in (
+        lambda: parse_flags(flags, ["--size", "11"], check=_at_most),
+        lambda: parse_modes(modes, ["show", "--size", "3"]),
+    ):
+        with pytest.raises(SystemExit) as exc:
+            call()
+        assert exc.value.code == 2
+    errors = capsys.readouterr().err.splitlines()
+    assert len(errors) == 2 and "error: --size 11 is more than 10 (see --help)" in errors[0]
+    assert "unrecognized arguments: --size 3" in errors[1]
 
 
 def test_apply_args_sets_every_field_once():
