@@ -22,6 +22,7 @@ from grasp_gym.paths import log_root
 from grasp_gym.rl.checkpoints import model_iterations
 
 SCRIPTS = os.path.join(GRASP_GYM_ROOT_DIR, "scripts")
+PAPER_TASKS = ["franka_grasp_snn", "franka_grasp_ann", "franka_grasp_snn_vanilla", "franka_grasp_ann_vanilla"]
 
 
 def _experiment_name(task):
