@@ -102,7 +102,8 @@ class WorldRenderer:
 
     def _add_sphere(self, pos, radius: float, rgba) -> None:
         """A sphere in the scene about to be rendered (visual only: the physics never sees it)."""
-        from grasp_gym.sim.markers import add_sphere  # here: the grasp_gym.sim package imports mujoco
+        # imported here: grasp_gym.sim imports mujoco, which must come after select_gl_backend() (above)
+        from grasp_gym.sim.markers import add_sphere
 
         add_sphere(self.mujoco, self.renderer.scene, pos, radius, rgba)
 
