@@ -1,7 +1,7 @@
 """TaskRegistry: task name -> (task class, env config, train config, play env config), and the env and rsl-rl runner
 built from them.
 
-The registry takes finished configs and a device; it never reads a command line (grasp_gym/cli.py does that once,
+The registry takes finished configs and a device; it never reads a command line (grasp_gym/cli/ does that once,
 for the scripts). A library user writes::
 
     env_cfg, train_cfg = task_registry.get_cfgs("franka_grasp_snn")   # play=True: the env config play evaluates

@@ -6,7 +6,15 @@ import pytest
 import torch
 from small_configs import ChildCfg, SmallPPO
 
-from grasp_gym.cli import apply_args, checkpoint_to_load, parse_args, parse_device, parse_flags, parse_modes
+from grasp_gym.cli import (
+    apply_args,
+    checkpoint_to_load,
+    parse_args,
+    parse_device,
+    parse_flags,
+    parse_modes,
+    run_command,
+)
 
 
 def cpu_args(*argv):
@@ -66,6 +74,33 @@ def test_a_scripts_own_flags_and_modes_with_their_check(capsys):
     errors = capsys.readouterr().err.splitlines()
     assert len(errors) == 2 and "error: --size 11 is more than 10 (see --help)" in errors[0]
     assert "unrecognized arguments: --size 3" in errors[1]
+
+
+def _fails_with(error):
+    """A script's body that meets bad input: raises error."""
+
+    def body(args):
+        raise error
+
+    return body
+
+
+def test_a_scripts_body_meets_bad_input_with_one_line_and_exit_2(capsys):
+    ran = []
+    assert run_command(ran.append, "args") == 0 and ran == ["args"]
+    assert run_command(_fails_with(ValueError("--chunk must be positive")), None) == 2
+    assert run_command(_fails_with(FileNotFoundError("no checkpoint file a.pt")), None) == 2
+    # a KeyError's message as it was written, not its repr in quotes
+    assert run_command(_fails_with(KeyError("the scene has no geom named 'pad'")), None) == 2
+    assert run_command(_fails_with(ImportError("no module named snntorch")), None, also=(ImportError,)) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        "error: --chunk must be positive",
+        "error: no checkpoint file a.pt",
+        "error: the scene has no geom named 'pad'",
+        "error: no module named snntorch",
+    ]
+    with pytest.raises(ImportError):  # not bad input unless the script says so: a traceback
+        run_command(_fails_with(ImportError("no module named snntorch")), None)
 
 
 def test_apply_args_sets_every_field_once():

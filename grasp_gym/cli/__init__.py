@@ -4,8 +4,11 @@
     args = parse_flags(FLAGS, argv, check=fill)   # a script's own flags only (benchmark.py; parse_modes: experiment.py)
     env_cfg, train_cfg = configs_for(args)        # the task's configs with the command line applied, checked
     env_cfg, train_cfg = configs_for(args, play=True)   # the same, from the task's play env config
+    return run_command(body, args)                # bad input: one line on stderr, exit 2
 
-Library code never builds a command line: it takes configs (grasp_gym/registry.py).
+The bodies of the scripts that run a task from this command line are the package's modules, one a script
+(cli/train.py, cli/play.py, cli/speedrun.py, cli/robustness.py, cli/nir_closed_loop.py); the other scripts' are
+lab/'s and eval/'s. Library code never builds a command line: it takes configs (grasp_gym/registry.py).
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import sys
 
 import torch
 
@@ -30,26 +34,25 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
-def positive_int(text: str) -> int:
-    """argparse type: an integer >= 1."""
+def _int_at_least(low: int, text: str, kind: str) -> int:
+    """text as an integer >= low, else argparse's ArgumentTypeError saying it must be a <kind> integer."""
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {value}")
+        raise argparse.ArgumentTypeError(f"must be a {kind} integer, got {text!r}") from None
+    if value < low:
+        raise argparse.ArgumentTypeError(f"must be a {kind} integer, got {value}")
     return value
+
+
+def positive_int(text: str) -> int:
+    """argparse type: an integer >= 1."""
+    return _int_at_least(1, text, "positive")
 
 
 def non_negative_int(text: str) -> int:
     """argparse type: an integer >= 0."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
-    return value
+    return _int_at_least(0, text, "non-negative")
 
 
 def parse_device(device: str) -> str:
@@ -234,3 +237,19 @@ def checkpoint_to_load(args: argparse.Namespace, train_cfg) -> str:
         return os.path.abspath(args.checkpoint_path)
     runner = train_cfg.runner
     return find_checkpoint(os.path.join(log_root(), runner.experiment_name), runner.load_run, runner.checkpoint)
+
+
+COMMAND_ERRORS = (ValueError, KeyError, OSError)  # bad input: a wrong flag, field, checkpoint or file (CheckpointError
+# is a ValueError, FileNotFoundError and FileExistsError are OSErrors)
+
+
+def run_command(body, args: argparse.Namespace, also: tuple = ()) -> int:
+    """body(args) as a script runs it: 0, or for bad input (COMMAND_ERRORS, and the errors in also) one line on
+    stderr, error: <message>, and 2."""
+    try:
+        body(args)
+    except COMMAND_ERRORS + also as err:
+        message = err.args[0] if isinstance(err, KeyError) and err.args else err
+        print(f"error: {message}", file=sys.stderr)
+        return 2
+    return 0
