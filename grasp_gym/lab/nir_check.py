@@ -9,10 +9,15 @@ from functools import partial
 
 import torch
 
+from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.eval.evaluation import evaluate_policy
 from grasp_gym.eval.snntorch_policy import SNNTORCH_DT, SnnTorchPolicy
 from grasp_gym.modules.nir_export import export_nir, lcc_input_frames
 from grasp_gym.modules.quantize import quantized_copy
+
+PRETRAINED_SNN = [  # the three pretrained SNN + CRL policies: what scripts/nir_closed_loop.py checks by default
+    os.path.join(GRASP_GYM_ROOT_DIR, "pretrained", f"franka_grasp_snn_seed{k}", "model_299.pt") for k in (1, 2, 3)
+]
 
 
 def record_observations(env, policy, count: int) -> torch.Tensor:
