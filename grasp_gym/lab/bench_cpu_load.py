@@ -4,7 +4,9 @@ taken, before the fix)."""
 
 from __future__ import annotations
 
+import datetime
 import glob
+import json
 import os
 import statistics
 import subprocess
@@ -12,8 +14,11 @@ import sys
 import tempfile
 import time
 
+import torch
+
 from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.lab.run_logs import read_scalars
+from grasp_gym.paths import log_root, refuse_existing
 
 TRAIN_SCRIPT = os.path.join(GRASP_GYM_ROOT_DIR, "scripts", "train.py")
 
@@ -131,3 +136,55 @@ def markdown(results: dict) -> str:
     if cpu_line:
         lines.append(f"\ntrain.py said: `{cpu_line}`")
     return "\n".join(lines) + "\n"
+
+
+def complete_flags(args) -> None:
+    """Check scripts/cpu_load_benchmark.py's flags (ValueError), make --env a dict and fill in the output folder."""
+    if args.iterations < 1 or min(args.busy) < 0:
+        raise ValueError("--iterations must be positive and --busy counts not negative")
+    if any("=" not in item or not item.split("=", 1)[0] for item in args.env):
+        raise ValueError(f"--env takes KEY=VALUE, got {args.env}")
+    args.env = dict(item.split("=", 1) for item in args.env)
+    args.out = args.out or os.path.join(log_root(), "benchmarks")
+
+
+def cpu_model() -> str:
+    """The CPU's model name from /proc/cpuinfo ('unknown' elsewhere)."""
+    try:
+        return next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name"))
+    except (OSError, StopIteration):
+        return "unknown"
+
+
+def run_cpu_load(args) -> int:
+    """Measure every --busy count (args complete_flags'd), print the page and write <date>_cpu_load[_<label>].json
+    and .md in args.out; 2 where they exist (without --force), else 0."""
+    date = datetime.date.today().isoformat()
+    stem = os.path.join(args.out, f"{date}_cpu_load" + (f"_{args.label}" if args.label else ""))
+    try:
+        refuse_existing([stem + ".json", stem + ".md"], args.force)
+    except FileExistsError as err:
+        print(f"cpu_load_benchmark.py: error: {err}", file=sys.stderr)
+        return 2
+    rows = measure_under_load(args.task, args.iterations, args.busy, args.env, args.nice)
+    results = {
+        "date": date,
+        "command": f"python scripts/train.py --task={args.task} --max_iterations={args.iterations} --headless",
+        "cpu_count": os.cpu_count(),
+        "cpu": cpu_model(),
+        "torch": torch.__version__,
+        "env": " ".join(f"{k}={v}" for k, v in args.env.items()),
+        "nice": "inherited" if args.nice is None else args.nice,
+        "note": "Each run after an untimed 1-iteration run that fills warp's kernel cache.",
+        "rows": rows,
+        "slowdown": slowdowns(rows),
+    }
+    os.makedirs(args.out, exist_ok=True)
+    with open(stem + ".json", "w") as f:
+        json.dump(results, f, indent=1)
+    page = markdown(results)
+    with open(stem + ".md", "w") as f:
+        f.write(page)
+    print(page)
+    print(f"wrote {stem}.json and {stem}.md")
+    return 0
