@@ -1,9 +1,14 @@
 """The scripts' command line: one parser (legged_gym's flags plus --set), applied to a task's configs once.
 
     args = parse_args(EXTRA_FLAGS, argv)          # argparse only: nothing heavy imported yet
+    args = parse_flags(FLAGS, argv, check=fill)   # a script's own flags only (benchmark.py; parse_modes: experiment.py)
     env_cfg, train_cfg = configs_for(args)        # the task's configs with the command line applied, checked
+    env_cfg, train_cfg = configs_for(args, play=True)   # the same, from the task's play env config
+    return run_command(body, args)                # bad input: one line on stderr, exit 2
 
-Library code never builds a command line: it takes configs (grasp_gym/registry.py).
+The bodies of the scripts that run a task from this command line are the package's modules, one a script
+(cli/train.py, cli/play.py, cli/speedrun.py, cli/robustness.py, cli/nir_closed_loop.py); the other scripts' are
+lab/'s and eval/'s. Library code never builds a command line: it takes configs (grasp_gym/registry.py).
 """
 
 from __future__ import annotations
@@ -11,6 +16,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import sys
 
 import torch
 
@@ -28,26 +34,25 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
-def positive_int(text: str) -> int:
-    """argparse type: an integer >= 1."""
+def _int_at_least(low: int, text: str, kind: str) -> int:
+    """text as an integer >= low, else argparse's ArgumentTypeError saying it must be a <kind> integer."""
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {value}")
+        raise argparse.ArgumentTypeError(f"must be a {kind} integer, got {text!r}") from None
+    if value < low:
+        raise argparse.ArgumentTypeError(f"must be a {kind} integer, got {value}")
     return value
+
+
+def positive_int(text: str) -> int:
+    """argparse type: an integer >= 1."""
+    return _int_at_least(1, text, "positive")
 
 
 def non_negative_int(text: str) -> int:
     """argparse type: an integer >= 0."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
-    return value
+    return _int_at_least(0, text, "non-negative")
 
 
 def parse_device(device: str) -> str:
@@ -136,13 +141,46 @@ def parse_args(extra: list[dict] | None = None, argv: list[str] | None = None) -
         metavar="SECTION.FIELD=VALUE",
         help="override a config field (train.* for the train cfg)",
     )
-    for param in extra or []:
-        kwargs = {k: v for k, v in param.items() if k != "name"}
-        parser.add_argument(param["name"], **kwargs)
+    _add_flags(parser, extra or [])
     args = parser.parse_args(argv)
     if args.rl_device is None:
         args.rl_device = args.sim_device  # one device unless asked otherwise
     return args
+
+
+def _add_flags(parser: argparse.ArgumentParser, flags: list[dict]) -> None:
+    """Add flags ({"name": "--flag", **add_argument kwargs}) to parser."""
+    for param in flags:
+        parser.add_argument(param["name"], **{k: v for k, v in param.items() if k != "name"})
+
+
+def _parsed(parser: OneLineParser, argv, check) -> argparse.Namespace:
+    """parser's Namespace of argv; check(args) may fill in defaults and raise ValueError, the parser's error."""
+    args = parser.parse_args(argv)
+    if check is not None:
+        try:
+            check(args)
+        except ValueError as err:
+            parser.error(str(err))
+    return args
+
+
+def parse_flags(flags: list[dict], argv: list[str] | None = None, description: str = "", check=None):
+    """Parse only the given flags (a script whose flags are not a task run's, e.g. benchmark.py); check(args), if
+    given, completes and checks them: its ValueError is a one-line error, exit 2."""
+    parser = OneLineParser(description=description)
+    _add_flags(parser, flags)
+    return _parsed(parser, argv, check)
+
+
+def parse_modes(modes: dict, argv: list[str] | None = None, description: str = "", check=None):
+    """Parse a mode and its flags, {mode: (help, flags)} (experiment.py run / report / sweep / ...): the mode in
+    args.mode; check(args) as for parse_flags."""
+    parser = OneLineParser(description=description)
+    sub = parser.add_subparsers(dest="mode", required=True)
+    for mode, (text, flags) in modes.items():
+        _add_flags(sub.add_parser(mode, help=text), flags)
+    return _parsed(parser, argv, check)
 
 
 def apply_args(args: argparse.Namespace, env_cfg, train_cfg, trains: bool = True) -> None:
@@ -176,16 +214,16 @@ def apply_args(args: argparse.Namespace, env_cfg, train_cfg, trains: bool = True
     check_numbers(env_cfg, train_cfg)  # a NaN scale or a negative dt fails here, before anything is built
 
 
-def configs_for(args: argparse.Namespace, trains: bool = True) -> tuple:
+def configs_for(args: argparse.Namespace, trains: bool = True, play: bool = False) -> tuple:
     """(env_cfg, train_cfg) of args.task with the command line applied (trains: the script trains, so its CPU line
-    names the iterations); also shows or hides warp's info lines."""
+    names the iterations; play: the task's play env config, which evaluates); also shows or hides warp's info lines."""
     import grasp_gym.envs  # noqa: F401  (registers the tasks)
     from grasp_gym.registry import task_registry
     from grasp_gym.sim import set_warp_verbose
 
     set_warp_verbose(args.verbose)
-    env_cfg, train_cfg = task_registry.get_cfgs(args.task)
-    apply_args(args, env_cfg, train_cfg, trains)
+    env_cfg, train_cfg = task_registry.get_cfgs(args.task, play=play)
+    apply_args(args, env_cfg, train_cfg, trains and not play)
     return env_cfg, train_cfg
 
 
@@ -199,3 +237,19 @@ def checkpoint_to_load(args: argparse.Namespace, train_cfg) -> str:
         return os.path.abspath(args.checkpoint_path)
     runner = train_cfg.runner
     return find_checkpoint(os.path.join(log_root(), runner.experiment_name), runner.load_run, runner.checkpoint)
+
+
+COMMAND_ERRORS = (ValueError, KeyError, OSError)  # bad input: a wrong flag, field, checkpoint or file (CheckpointError
+# is a ValueError, FileNotFoundError and FileExistsError are OSErrors)
+
+
+def run_command(body, args: argparse.Namespace, also: tuple = ()) -> int:
+    """body(args) as a script runs it: 0, or for bad input (COMMAND_ERRORS, and the errors in also) one line on
+    stderr, error: <message>, and 2."""
+    try:
+        body(args)
+    except COMMAND_ERRORS + also as err:
+        message = err.args[0] if isinstance(err, KeyError) and err.args else err
+        print(f"error: {message}", file=sys.stderr)
+        return 2
+    return 0
