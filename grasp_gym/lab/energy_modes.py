@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import json
 import os
-import sys
 
 from grasp_gym import energy as E
 
@@ -91,8 +90,7 @@ def run_energy(parser, args) -> int:
     as JSON; returns the exit code."""
     mode = next((m for m in MODES if getattr(args, m, None)), None)
     if mode is None:
-        parser.print_usage(sys.stderr)
-        return 2
+        parser.error("give a mode: --paper, or --task NAME to measure a trained policy")
     if args.quantize and not args.task:
         parser.error("--quantize needs --task: the paper's inputs have no weights to quantize")
     int8 = args.quantize == "int8"

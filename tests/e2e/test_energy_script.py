@@ -105,7 +105,9 @@ def test_script_paper(tmp_path):
 
 def test_script_bad_arguments():
     p = _run_paper()
-    assert p.returncode == 2 and "usage" in p.stderr
+    assert p.returncode == 2 and p.stderr.strip() == (
+        "energy.py: error: give a mode: --paper, or --task NAME to measure a trained policy (see --help)"
+    )
     for bad in (["--paper", "--t_snn", "0"], ["--bogus"], ["--paper", "--alpha_a", "-1"]):
         p = _run_paper(*bad)
         assert p.returncode != 0
