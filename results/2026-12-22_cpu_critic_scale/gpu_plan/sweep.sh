@@ -7,4 +7,3 @@ part=$1; shift
 python3 scripts/experiment.py sweep --task franka_grasp_snn --seeds "$@" --parallel $# --max_iterations 300 \
   --out /tmp/gpujobs/sweep_$part $(cat /tmp/winner.txt)
 tar -C /tmp/gpujobs -czf $OUT/sweep_$part.tgz sweep_$part
-find /tmp/gglogs -name 'events.out.tfevents*' -newer /tmp/winner.txt | tar -czf $OUT/tb_sweep_$part.tgz -T -
