@@ -5,7 +5,8 @@ same with diagnostics on or off), as device tensors: the caller reads them once 
 read them). Per spiking network (actor, critic): the LIF layer's firing rate (spikes per neuron and SNN step), the
 share of silent neurons (no spike over the sample x T) and of saturated ones (a spike at every step of every sample),
 and the pre-reset membrane's mean and std. For the critic: the explained variance of the rollout's returns and the value
-and return means (a critic that has not reached the returns' scale shows here). After the update: its KL on the
+and return means, and the reward horizon value (the mean reward a decision over 1 - gamma: a critic that has not
+reached the returns' scale shows against it, not against the returns it bootstraps). After the update: its KL on the
 sample and the policy's action std per dimension.
 """
 
@@ -50,8 +51,12 @@ def explained_variance(returns: torch.Tensor, values: torch.Tensor) -> torch.Ten
     return 1.0 - (returns - values).var() / returns.var().clamp(min=1e-8)
 
 
-def rollout_diagnostics(actor, critic, storage) -> tuple[dict[str, torch.Tensor], torch.Tensor]:
-    """The diagnostics of the stored rollout before the update, and the sample's indices (for update_diagnostics)."""
+def rollout_diagnostics(actor, critic, storage, gamma: float) -> tuple[dict[str, torch.Tensor], torch.Tensor]:
+    """The diagnostics of the stored rollout before the update, and the sample's indices (for update_diagnostics).
+
+    critic/reward_horizon_value is the rollout's mean reward a decision over 1 - gamma: the value a critic that has
+    caught up shows where episodes are much longer than 1 / (1 - gamma) decisions. The returns cannot show a lag:
+    GAE bootstraps them from the critic, so a low value makes low returns that agree with it."""
     obs = storage.observations.flatten(0, 1)
     idx = sample_index(obs.batch_size[0], device=storage.actions.device)
     sample = obs[idx]
@@ -66,6 +71,7 @@ def rollout_diagnostics(actor, critic, storage) -> tuple[dict[str, torch.Tensor]
     out["critic/explained_variance"] = explained_variance(returns, values)
     out["critic/value_mean"] = values.mean()
     out["critic/return_mean"] = returns.mean()
+    out["critic/reward_horizon_value"] = storage.rewards.mean() / (1.0 - gamma)
     return out, idx
 
 

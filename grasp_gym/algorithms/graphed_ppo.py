@@ -131,7 +131,9 @@ class GraphedPPO(PPO):
         """Optimization epochs over the stored rollout; returns the mean losses like rsl-rl's PPO.update."""
         self.num_updates += 1
         measure = self.diagnostics_interval > 0 and (self.num_updates - 1) % self.diagnostics_interval == 0
-        diagnostics, sample = rollout_diagnostics(self.actor, self.critic, self.storage) if measure else (None, None)
+        diagnostics, sample = (
+            rollout_diagnostics(self.actor, self.critic, self.storage, self.gamma) if measure else (None, None)
+        )
         update_value_normalization = getattr(self.critic, "update_value_normalization", None)
         if update_value_normalization is not None:  # a value-normalized critic learns this rollout's returns' scale
             update_value_normalization(self.storage.returns.flatten(0, 1))

@@ -44,7 +44,8 @@ def console_block(record: dict, width: int = 80) -> str:
         lines.append("action std: " + " ".join(f"{s:.3f}" for s in stds))
     lines.append(
         f"critic: explained variance {record['critic/explained_variance']:.3f}, value mean "
-        f"{record['critic/value_mean']:.1f} against return mean {record['critic/return_mean']:.1f}"
+        f"{record['critic/value_mean']:.1f} against return mean {record['critic/return_mean']:.1f} and reward "
+        f"horizon value {record['critic/reward_horizon_value']:.1f}"
     )
     if "actor/update_kl" in record:
         rates = f"lr {record['actor/learning_rate']:.1e}"

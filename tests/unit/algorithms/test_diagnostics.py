@@ -71,6 +71,10 @@ def test_graphed_ppo_measures_every_interval_and_trains_the_same_as_without():
     assert float(record["actor/learning_rate"]) == pytest.approx(measured.learning_rate)
     st = measured.storage
     assert float(record["critic/return_mean"]) == pytest.approx(float(st.returns.mean()))
+    # the mean reward a decision over 1 - gamma (the stored rewards include the time-outs' bootstrap, as PPO's do)
+    assert float(record["critic/reward_horizon_value"]) == pytest.approx(
+        float(st.rewards.mean()) / (1 - measured.gamma)
+    )
 
 
 def test_diagnostics_interval_counts_updates():
