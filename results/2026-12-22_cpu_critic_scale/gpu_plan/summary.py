@@ -12,6 +12,7 @@ KEYS = [
     "critic/explained_variance",
     "critic/value_mean",
     "critic/return_mean",
+    "critic/reward_horizon_value",
     "actor/update_kl",
     "actor/learning_rate",
     "actor/action_std_2",
