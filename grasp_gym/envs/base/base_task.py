@@ -65,7 +65,7 @@ class BaseTask(TaskHooks, VecEnv):
         self.rew_buf = torch.zeros(n, device=dev)
         self.reset_buf = torch.ones(n, dtype=torch.bool, device=dev)
         self.time_out_buf = torch.zeros(n, dtype=torch.bool, device=dev)
-        self.episode_length_buf = torch.zeros(n, dtype=torch.long, device=dev)
+        self._episode_length = torch.zeros(n, dtype=torch.long, device=dev)
         self.nonfinite_buf = torch.zeros(n, dtype=torch.bool, device=dev)
         self._overflow_seen = torch.zeros(n, dtype=torch.bool, device=dev)  # sticky: a reset does not hide it
         self._action_in = torch.zeros(n, self.num_actions, device=dev)  # the graph's fixed input
@@ -117,6 +117,17 @@ class BaseTask(TaskHooks, VecEnv):
         self.viewer = None if headless else live_view.open_for(self)  # None: headless, or no display (said why)
 
     # ------------------------------------------------------------------ rsl-rl VecEnv
+    @property
+    def episode_length_buf(self) -> torch.Tensor:
+        """Decisions since each world's reset [num_envs] (long)."""
+        return self._episode_length
+
+    @episode_length_buf.setter
+    def episode_length_buf(self, lengths: torch.Tensor) -> None:
+        # rsl-rl's learn(init_at_random_ep_len=True) assigns a new tensor, but a recorded step graph reads and
+        # writes the one it was recorded with: copy into that one, or the worlds' episodes stay in step
+        self._episode_length.copy_(lengths)
+
     def get_observations(self) -> TensorDict:
         """Current observation groups ("policy", "critic") as a TensorDict (a copy once the step is a graph)."""
         return self._observations_out()
@@ -177,7 +188,7 @@ class BaseTask(TaskHooks, VecEnv):
 
     def post_physics_step(self) -> None:
         """Counters -> derived quantities -> curriculum -> termination -> reward -> reset -> observations."""
-        self.episode_length_buf += 1
+        self._episode_length += 1  # in place (the setter would copy it onto itself)
         self.nonfinite_buf = self._nonfinite_worlds()
         self._overflow_seen |= self.sim.capacity_overflow()
         self._compute_derived()

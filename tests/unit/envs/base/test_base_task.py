@@ -37,6 +37,19 @@ def test_time_out_resets_every_env_at_max_episode_length(grasp_env):
         env.max_episode_length = saved
 
 
+def test_assigned_episode_lengths_land_in_the_buffer_the_step_uses(grasp_env):
+    # rsl-rl's learn(init_at_random_ep_len=True) assigns a new tensor; a recorded CUDA step graph keeps using the
+    # buffer it was recorded with, so the assignment must copy into that buffer
+    env = grasp_env
+    env.reset()
+    buffer = env.episode_length_buf
+    env.episode_length_buf = torch.tensor([0, 1, 2, 3, 4, 5, 6, env.max_episode_length - 1])
+    assert env.episode_length_buf is buffer
+    _, _, dones, extras = env.step(torch.zeros(8, 7))
+    assert extras["time_outs"].tolist() == [False] * 7 + [True]  # only the world one decision from its end
+    assert env.episode_length_buf.tolist() == [1, 2, 3, 4, 5, 6, 7, 0]
+
+
 def test_masked_reset_touches_only_the_selected_worlds(grasp_env):
     env = grasp_env
     env.reset()
