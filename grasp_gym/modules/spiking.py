@@ -78,6 +78,15 @@ class SpikingModel(MLPModel):
         if self.value_normalizer is not None:
             self.value_normalizer.update(returns)
 
+    def load_state_dict(self, state_dict, strict: bool = True, assign: bool = False):
+        """nn.Module's, with value normalization as the saved critic had it (on or off): the units of its value
+        are part of what its weights learned, and checkpoints from before it was the default have none."""
+        saved = any(key.startswith("value_normalizer.") for key in state_dict)
+        if self.distribution is None and saved != (self.value_normalizer is not None):
+            out = self.mlp.fc_out
+            self.value_normalizer = EmpiricalNormalization(out.out_features).to(out.weight.device) if saved else None
+        return super().load_state_dict(state_dict, strict=strict, assign=assign)
+
     @property
     def snn(self) -> SpikingNetwork:
         """The spiking network (same object as self.mlp)."""

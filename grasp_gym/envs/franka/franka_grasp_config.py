@@ -132,7 +132,9 @@ class FrankaGraspCfgPPO(BaseTaskCfgPPO):
     class critic(BaseTaskCfgPPO.critic):
         class_name = SPIKING_MODEL
         snn = SnnCfg
-        value_normalization = False  # the readout in units of the returns' running mean and std (docs/spiking.md)
+        # the readout in units of the returns' running mean and std: a spiking readout reaches returns of hundreds
+        # from the first updates, and seeds 4 and 6 learn (docs/decisions.md, docs/spiking.md)
+        value_normalization = True
 
 
 class FrankaGraspVanillaCfg(FrankaGraspCfg):

@@ -293,6 +293,23 @@ def test_value_normalized_critic_outputs_returns_units_and_exports_them():
         )
 
 
+def test_a_critic_loads_with_the_value_normalization_its_checkpoint_had():
+    torch.manual_seed(0)
+    obs = TensorDict({"critic": torch.randn(8, 5)}, batch_size=[8])
+    plain = SpikingModel(obs, {"critic": ["critic"]}, "critic", 1, hidden_dims=[16])
+    normalized = SpikingModel(obs, {"critic": ["critic"]}, "critic", 1, hidden_dims=[16], value_normalization=True)
+    normalized.update_value_normalization(torch.tensor([[100.0], [300.0]]))  # mean 200, std 100
+    saved_normalized = {k: v.clone() for k, v in normalized.state_dict().items()}
+    # a checkpoint without it (saved before it was the default) into a critic configured with it: switched off
+    normalized.load_state_dict(plain.state_dict())
+    assert normalized.value_normalizer is None
+    assert torch.equal(normalized(obs), plain(obs))
+    # and the other way round: the saved statistics come back, the value in return units again
+    plain.load_state_dict(saved_normalized)
+    raw = plain.mlp(plain.get_latent(obs)).detach()
+    torch.testing.assert_close(plain(obs).detach(), raw * (100.0 + 0.01) + 200.0)
+
+
 def test_the_snn_section_reaches_the_network_whole_and_unknown_settings_are_refused():
     obs = TensorDict({"policy": torch.randn(4, 5)}, batch_size=[4])
     snn = {"timesteps": 3, "lam": 0.25, "readout": "last", "encoder": "lcc", "encoder_low": -1.0}
