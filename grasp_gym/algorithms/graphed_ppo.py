@@ -31,6 +31,7 @@ from tensordict import TensorDict
 
 from grasp_gym.algorithms.act_graph import ActGraph, record_graph
 from grasp_gym.algorithms.diagnostics import rollout_diagnostics, update_diagnostics
+from grasp_gym.algorithms.update_buffers import flat_sources, run_undone, zeroed_buffers
 
 # Bounds and factors of rsl-rl's adaptive schedule (rsl_rl/algorithms/ppo.py, rsl-rl-lib 5.5)
 _LR_MIN, _LR_MAX, _LR_FACTOR = 1e-5, 1e-2, 1.5
@@ -185,9 +186,9 @@ class GraphedPPO(PPO):
         mini_batch = st.num_envs * st.num_transitions_per_env // self.num_mini_batches
         # the same draw as rsl-rl's mini_batch_generator: one permutation, reused by every epoch
         indices = torch.randperm(self.num_mini_batches * mini_batch, requires_grad=False, device=self.device)
-        sources = self._flat_sources()
+        sources = flat_sources(st)
         if self._static is None:
-            self._static = self._buffers(sources, mini_batch)
+            self._static = zeroed_buffers(sources, mini_batch, self.device)
         self.loss_sums.zero_()
         for _ in range(self.num_learning_epochs):
             for i in range(self.num_mini_batches):
@@ -214,39 +215,17 @@ class GraphedPPO(PPO):
             return
         if self._static is None:
             st = self.storage
-            sources = self._flat_sources(with_old_dist=False)
+            sources = flat_sources(st, with_old_dist=False)
             with torch.inference_mode():  # the storage makes the distribution's buffers on the first rollout step
                 self.actor.distribution.update(self.actor.mlp(self.actor.get_latent(st.observations[0])))
             for k, p in enumerate(self.actor.output_distribution_params):
                 sources[f"old_dist/{k}"] = p
-            self._static = self._buffers(sources, st.num_envs * st.num_transitions_per_env // self.num_mini_batches)
+            mini_batch = st.num_envs * st.num_transitions_per_env // self.num_mini_batches
+            self._static = zeroed_buffers(sources, mini_batch, self.device)
         if self.cuda_graph:
             self._record_graph()
         else:
             self._warm_up_restoring_state()
-
-    def _buffers(self, sources: dict, mini_batch: int) -> dict[str, torch.Tensor]:
-        """One zeroed [mini_batch, ...] buffer per source, which the graphed step reads."""
-        return {
-            key: torch.zeros((mini_batch, *src.shape[1:]), dtype=src.dtype, device=self.device)
-            for key, src in sources.items()
-        }
-
-    def _flat_sources(self, with_old_dist: bool = True) -> dict[str, torch.Tensor]:
-        """The stored rollout flattened to [num_envs * steps, ...], one entry per tensor the step reads."""
-        st = self.storage
-        obs = st.observations.flatten(0, 1)
-        sources = {f"obs/{key}": obs[key] for key in obs.keys()}
-        sources.update(
-            actions=st.actions.flatten(0, 1),
-            values=st.values.flatten(0, 1),
-            returns=st.returns.flatten(0, 1),
-            old_log_prob=st.actions_log_prob.flatten(0, 1),
-            advantages=st.advantages.flatten(0, 1),
-        )
-        for k, p in enumerate(st.distribution_params if with_old_dist else ()):  # type: ignore
-            sources[f"old_dist/{k}"] = p.flatten(0, 1)
-        return sources
 
     def _run_step(self) -> None:
         """One mini-batch step from the static buffers: replay the graph (recorded on first use) or run eagerly."""
@@ -304,24 +283,7 @@ class GraphedPPO(PPO):
 
     def _warm_up_restoring_state(self) -> None:
         """Three steps from the static buffers (compiles, allocates Adam state), then every effect undone in place."""
-        params = [p for g in self.optimizer.param_groups for p in g["params"]]
-        saved_params = [p.detach().clone() for p in params]
-        saved_state = {
-            p: {k: v.clone() for k, v in self.optimizer.state[p].items()} for p in params if p in self.optimizer.state
-        }
-        saved_lr, saved_sums = self.lr_tensor.clone(), self.loss_sums.clone()
-        for _ in range(3):
-            self.optimizer.zero_grad(set_to_none=True)
-            self._mini_batch_step()
-        with torch.no_grad():  # back to the state before the warm-up, in place (the graph keeps these addresses)
-            for p, saved in zip(params, saved_params):
-                p.copy_(saved)
-            for p in params:
-                for k, v in self.optimizer.state[p].items():
-                    v.copy_(saved_state[p][k]) if p in saved_state else v.zero_()  # fresh Adam state is zeros
-            self.lr_tensor.copy_(saved_lr)
-            self.loss_sums.copy_(saved_sums)
-        self.optimizer.zero_grad(set_to_none=True)
+        run_undone(self.optimizer, self._mini_batch_step, [self.lr_tensor, self.loss_sums])
 
     def _keep_normalizer_buffers(self) -> None:
         """EmpiricalNormalization.update rebinds `_std` to a new tensor; copy it back into the one the graphs read."""
