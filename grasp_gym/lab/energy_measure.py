@@ -8,6 +8,7 @@ import torch
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym import energy as E
+from grasp_gym.energy_table import energy_table_dict, energy_table_markdown
 
 
 def checkpoint_of(task: str, load_run, checkpoint: int) -> str:
@@ -155,11 +156,11 @@ def measure_trained_pair(args) -> tuple[dict, str]:
             "",
             "### Paper convention",
             "",
-            E.energy_table_markdown(paper),
+            energy_table_markdown(paper),
             "",
             "### Synaptic-operation (SOP) convention",
             "",
-            E.energy_table_markdown(sop),
+            energy_table_markdown(sop),
             "",
         ]
     )
@@ -174,7 +175,7 @@ def measure_trained_pair(args) -> tuple[dict, str]:
         "alpha_a_pj": args.alpha_a,
         "snn_rates": snn_rates,
         "ann_rates": ann_rates,
-        "paper": E.energy_table_dict(paper),
-        "sop": E.energy_table_dict(sop),
+        "paper": energy_table_dict(paper),
+        "sop": energy_table_dict(sop),
     }
     return out, md

@@ -8,6 +8,7 @@ import json
 import os
 
 from grasp_gym import energy as E
+from grasp_gym.energy_table import energy_table_dict, energy_table_markdown
 
 
 def run_paper(args) -> dict:
@@ -15,7 +16,7 @@ def run_paper(args) -> dict:
     snn_in, ann_in = E.paper_inputs(args.alpha_m, args.alpha_a)
     paper_rows = [E.snn_energy(snn_in), E.ann_energy(ann_in)]
     print("## Paper convention (Eq. snn_energy / ann_energy), paper's inputs\n")
-    print(E.energy_table_markdown(paper_rows))
+    print(energy_table_markdown(paper_rows))
     s, a = paper_rows
     print(
         f"\nE_SNN = {s.total_mj:.2f} mJ, E_ANN = {a.total_mj:.2f} mJ, "
@@ -51,13 +52,13 @@ def run_paper(args) -> dict:
         ),
     ]
     print(f"\n## SOP convention, same inputs, T_snn = {t} (ASSUMED: the paper does not state T_snn)\n")
-    print(E.energy_table_markdown(sop_rows))
+    print(energy_table_markdown(sop_rows))
     print("\nSaving of each SNN row (SOP) vs the dense / sparsity-aware ANN:")
     for row in sop_rows:
         if row.model == "SNN":
             dense, sparse = (100 * E.energy_saving(row.total_mj, ann.total_mj) for ann in sop_rows[1:3])
             print(f"  {row.label}: {dense:.1f} % / {sparse:.1f} %")
-    return {"paper": E.energy_table_dict(paper_rows), "sop": {"T_snn_assumed": t, **E.energy_table_dict(sop_rows)}}
+    return {"paper": energy_table_dict(paper_rows), "sop": {"T_snn_assumed": t, **energy_table_dict(sop_rows)}}
 
 
 def run_task(args) -> dict:

@@ -6,6 +6,7 @@ import pytest
 import torch
 
 from grasp_gym import energy as E
+from grasp_gym.energy_table import energy_table_dict, energy_table_markdown
 
 
 def test_paper_table():
@@ -98,14 +99,14 @@ def test_sop_hand_count():
 
 def test_tables():
     rows = [E.snn_energy(i) for i in E.paper_inputs()[:1]] + [E.ann_energy(E.paper_inputs()[1])]
-    md = E.energy_table_markdown(rows)
+    md = energy_table_markdown(rows)
     assert "38.49" in md and "122.23" in md and "68.51%" in md
-    d = E.energy_table_dict(rows)
+    d = energy_table_dict(rows)
     json.dumps(d)
     assert d["saving"] == pytest.approx(0.68507, abs=1e-5)
     sop = [E.sop_snn_energy(8, (18, 256, 7), (0.31,)), E.sop_ann_energy((18, 256, 7))]
-    assert "| SNN |" in E.energy_table_markdown(sop)
-    json.dumps(E.energy_table_dict(sop))
+    assert "| SNN |" in energy_table_markdown(sop)
+    json.dumps(energy_table_dict(sop))
 
 
 def test_measured_rows_count_lcc_input_spikes_as_accumulates():
