@@ -129,6 +129,7 @@ def test_the_built_in_tasks_log_under_the_names_they_always_had():
         "franka_lift_snn": "franka_lift_snn",
         "franka_pick_snn": "franka_pick_snn",
         "franka_pick_ann": "franka_pick_ann",
+        "franka_pick_snn_dr": "franka_pick_snn_dr",
         "franka_reach_snn": "franka_reach_snn",
     }
     assert task_registry.get_cfgs("franka_reach_snn")[1].runner.max_iterations == 300

@@ -12,7 +12,7 @@ from grasp_gym.envs.franka.franka_grasp_config import (
     FrankaGraspVanillaCfg,
 )
 from grasp_gym.envs.franka.franka_pick import FrankaPick
-from grasp_gym.envs.franka.franka_pick_config import FrankaPickCfg
+from grasp_gym.envs.franka.franka_pick_config import FrankaPickCfg, FrankaPickDrCfg
 from grasp_gym.envs.franka.franka_reach import FrankaReach
 from grasp_gym.envs.franka.franka_reach_config import FRANKA_REACH_PPO, FrankaReachCfg
 from grasp_gym.registry import task_registry
@@ -27,4 +27,5 @@ task_registry.register("franka_grasp_ann_vanilla", FrankaGrasp, FrankaGraspVanil
 task_registry.register("franka_lift_snn", FrankaGrasp, FRANKA_LIFT_CFG, FrankaGraspCfgPPO)
 task_registry.register("franka_pick_snn", FrankaPick, FrankaPickCfg, FrankaGraspCfgPPO)
 task_registry.register("franka_pick_ann", FrankaPick, FrankaPickCfg, BaseTaskCfgPPO)
+task_registry.register("franka_pick_snn_dr", FrankaPick, FrankaPickDrCfg, FrankaGraspCfgPPO)
 task_registry.register("franka_reach_snn", FrankaReach, FrankaReachCfg, FRANKA_REACH_PPO)

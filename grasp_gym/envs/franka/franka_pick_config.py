@@ -1,6 +1,6 @@
 """Config of the pick task: the grasp task's config with a goal in the air for the grasped cube."""
 
-from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspCfg
+from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspCfg, FrankaGraspDrCfg
 
 # 18 actor inputs, the paper's N0: cube_pos of the grasp task (recoverable as grip_pos + delta) makes room for the
 # vector from the cube to the goal
@@ -53,3 +53,18 @@ class FrankaPickCfg(FrankaGraspCfg):
 
     class viewer(FrankaGraspCfg.viewer):
         goal_marker_radius = 0.012  # m: the goal drawn as a sphere in play.py --video
+
+
+class FrankaPickDrCfg(FrankaPickCfg):
+    """The pick task on the grasp DR task's cubes, arms, delay and noise, with the same ramp: it widens the ranges
+    while 30 % of the finished episodes grasp (the grasp is what a randomized start fails to find; the goal comes
+    after it); the critic also sees the cube's edge."""
+
+    domain_rand = FrankaGraspDrCfg.domain_rand
+
+    class noise(FrankaGraspDrCfg.noise):
+        class noise_scales(FrankaGraspDrCfg.noise.noise_scales):
+            goal_delta = 0.005  # goal - cube, with the cube seen within +-5 mm as in delta
+
+    class observations(FrankaPickCfg.observations):
+        critic = PICK_POLICY_TERMS + PICK_PRIVILEGED_TERMS + ["cube_size"]

@@ -20,7 +20,14 @@ import torch
 
 DIGESTS = os.path.join(os.path.dirname(__file__), "..", "..", "data", "task_digests.json")
 PAPER_TASKS = ["franka_grasp_snn", "franka_grasp_ann", "franka_grasp_snn_vanilla", "franka_grasp_ann_vanilla"]
-OTHER_TASKS = ["franka_grasp_snn_lcc", "franka_grasp_snn_dr", "franka_pick_snn", "franka_lift_snn", "franka_reach_snn"]
+OTHER_TASKS = [
+    "franka_grasp_snn_lcc",
+    "franka_grasp_snn_dr",
+    "franka_pick_snn",
+    "franka_pick_snn_dr",
+    "franka_lift_snn",
+    "franka_reach_snn",
+]
 NUM_ENVS, ITERATIONS, SEED = 6, 3, 7
 STAGE_SWITCH = 40  # env step of the curriculum's second stage: 3 x 24 steps cover both stages
 NUMERIC_PACKAGES = ["torch", "numpy", "warp-lang", "mujoco", "mujoco-warp", "rsl-rl-lib"]

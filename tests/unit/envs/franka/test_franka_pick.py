@@ -103,3 +103,27 @@ def test_the_curriculum_is_the_grasp_tasks_with_the_pick_terms_added():
         },
     ]
     assert "lift" not in FrankaGraspCfg.curriculum.stages[0]["weights"]  # the grasp task's stages left alone
+
+
+def test_the_dr_pick_task_randomizes_the_grasp_dr_tasks_way_and_its_critic_sees_each_cube():
+    from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspDrCfg
+    from grasp_gym.registry import task_registry
+
+    env = make_cpu_env(
+        NUM_ENVS, task="franka_pick_snn_dr", **{"domain_rand.ramp_from": 1.0, "domain_rand.ramp_steps": 0}
+    )
+    edges = 2.0 * env.world_cube_half()
+    assert torch.unique(edges).numel() == NUM_ENVS and bool(((edges >= 0.035) & (edges <= 0.065)).all())
+    obs = env.compute_observations()
+    critic_layout = {name: (a, b) for name, a, b in env.obs_builder.layout(env._observation_terms(), "critic")}
+    assert list(critic_layout)[-1] == "cube_size" and obs["critic"].shape == (NUM_ENVS, 18 + 3 + 3 + 7 + 2 + 3 + 1)
+    assert torch.allclose(obs["critic"][:, -1], edges)  # the edge in m (the task's observations are unscaled)
+    # the actor's goal - cube carries the DR task's camera noise, up to 5 mm; the critic's is exact
+    policy_layout = {name: (a, b) for name, a, b in env.obs_builder.layout(env._observation_terms())}
+    (a, b), (c, d) = policy_layout["goal_delta"], critic_layout["goal_delta"]
+    error = obs["policy"][:, a:b] - obs["critic"][:, c:d]
+    assert 0.0 < float(error.abs().max()) <= 0.005 + 1e-6
+    training = task_registry.get_cfgs("franka_pick_snn_dr")[0].domain_rand
+    grasp_dr = FrankaGraspDrCfg().domain_rand
+    assert (training.ramp_from, training.ramp_success, training.ramp_metric) == (0.0, 0.3, "grasp_success")
+    assert (training.box_size, training.body_mass) == (grasp_dr.box_size, grasp_dr.body_mass)
