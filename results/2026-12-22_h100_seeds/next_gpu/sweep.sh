@@ -3,7 +3,9 @@
 # The call that installs also pays the cold compile (115 s at start-up on the H100 on 2026-12-22, against 21 s warm),
 # so it runs the short question; five runs of 300 iterations took 445 s warm and would not fit a 600 s call cold.
 #   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh novn franka_grasp_snn 150 4 6 -- --set train.critic.value_normalization=False   (carry .gpu/part2; ~300 s)
-#   bash .../sweep.sh seeds6 franka_grasp_snn 300 6 7 8 9 10     (~450 s: with seeds 1-5, the 10-seed sweep)
+#   bash .../sweep.sh seeds_a franka_grasp_snn 300 1 2 3 4 5      (~450 s)
+#   bash .../sweep.sh seeds_b franka_grasp_snn 300 6 7 8 9 10     (~450 s; then on the CPU, the 10-seed sweep at one commit:
+#     experiment.py sweep-report --speedruns seeds_a/speedrun/*.json seeds_b/speedrun/*.json --out results/<date>_<card>_seeds)
 #   bash .../sweep.sh vanilla franka_grasp_snn_vanilla 300 1 2 3  (~350 s: the 2x2 row the default change owes)
 #   bash .../sweep.sh ann franka_grasp_ann 300 1 2 3 4 5          (then 6-10, the DR and the LCC tasks' five, as time allows)
 # LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s.
