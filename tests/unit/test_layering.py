@@ -17,6 +17,7 @@ LAYERS = {
     "algorithms": 1,
     "curriculum": 1,
     "energy": 1,
+    "energy_table": 1,
     "rl": 2,
     "registry": 3,
     "envs": 3,  # envs/__init__.py registers the tasks in the registry (legged_gym's idiom)
