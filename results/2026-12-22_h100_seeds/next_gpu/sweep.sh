@@ -8,6 +8,8 @@
 #     experiment.py sweep-report --speedruns seeds_a/speedrun/*.json seeds_b/speedrun/*.json --out results/<date>_<card>_seeds)
 #   bash .../sweep.sh vanilla franka_grasp_snn_vanilla 300 1 2 3  (~350 s: the 2x2 row the default change owes)
 #   bash .../sweep.sh ann franka_grasp_ann 300 1 2 3 4 5          (then 6-10, the DR and the LCC tasks' five, as time allows)
+#   bash .../sweep.sh pick franka_pick_snn 300 1 2 3 -- --metric pick   (issue 28: every pick run so far had no VN and
+#     episodes in step; then franka_pick_snn_dr, issue 27)
 # LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s.
 T0=$(date +%s)
 # NAME TASK ITERATIONS SEEDS... [-- experiment.py flags]: the seeds at once with experiment.py sweep, -> $OUT/NAME.tgz
