@@ -10,7 +10,8 @@
 #   bash .../sweep.sh ann franka_grasp_ann 300 1 2 3 4 5          (then 6-10, the DR and the LCC tasks' five, as time allows)
 #   bash .../sweep.sh pick franka_pick_snn 300 1 2 3 -- --metric pick   (issue 28: every pick run so far had no VN and
 #     episodes in step; then franka_pick_snn_dr, issue 27)
-# LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s.
+# LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s, and each run's
+# training ends in time to write its result.
 T0=$(date +%s)
 # NAME TASK ITERATIONS SEEDS... [-- experiment.py flags]: the seeds at once with experiment.py sweep, -> $OUT/NAME.tgz
 [ "${INSTALL:-0}" = 1 ] && { bash .gpu/part2/take || exit 1; }
@@ -18,6 +19,10 @@ T0=$(date +%s)
 [ -f /tmp/gpu-site/.complete ] || { echo "a fresh machine: run part 1, then this with INSTALL=1"; exit 3; }
 name=$1 task=$2 its=$3; shift 3
 seeds=(); while [ $# -gt 0 ] && [ "$1" != -- ]; do seeds+=("$1"); shift; done; [ "${1:-}" = -- ] && shift
-timeout ${LIMIT_S:-$((575 - $(date +%s) + T0))} python3 scripts/experiment.py sweep --task "$task" --seeds "${seeds[@]}" --parallel ${#seeds[@]} \
-  --max_iterations "$its" --out /tmp/gpujobs/$name "$@"
+limit=${LIMIT_S:-$((575 - $(date +%s) + T0))}
+# the runs also stop training in time to evaluate and write their JSONs (start-up 115 s cold, 21 s warm; the
+# evaluations and the final one about 60 s): a run cut short says so in its iterations, a killed one writes nothing
+startup=$([ "${INSTALL:-0}" = 1 ] && echo 120 || echo 30)
+timeout "$limit" python3 scripts/experiment.py sweep --task "$task" --seeds "${seeds[@]}" --parallel ${#seeds[@]} \
+  --max_iterations "$its" --max_train_s $((limit - startup - 90)) --out /tmp/gpujobs/$name "$@"
 tar -C /tmp/gpujobs -czf $OUT/$name.tgz $name
