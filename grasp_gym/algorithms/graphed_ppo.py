@@ -86,12 +86,7 @@ class GraphedPPO(PPO):
         self.loss_sums = torch.zeros(3, device=self.device)  # value, surrogate, entropy
         self._static: dict | None = None
         self._graph: torch.cuda.CUDAGraph | None = None
-        # the std tensors both graphs read; EmpiricalNormalization.update rebinds them (_keep_normalizer_buffers)
-        self._normalizer_std = [
-            (m, m._std)
-            for m in chain(self.actor.modules(), self.critic.modules())
-            if isinstance(m, EmpiricalNormalization)
-        ]
+        self._normalizer_std = self._normalizer_buffers()
         self._act_graph = ActGraph(self, record=self.on_cuda) if cuda_graph_act else None
 
     # ------------------------------------------------------------------ rollout
@@ -285,6 +280,12 @@ class GraphedPPO(PPO):
         """Three steps from the static buffers (compiles, allocates Adam state), then every effect undone in place."""
         run_undone(self.optimizer, self._mini_batch_step, [self.lr_tensor, self.loss_sums])
 
+    def _normalizer_buffers(self) -> list:
+        """[(normalizer, its std tensor)]: what both graphs read; EmpiricalNormalization.update rebinds the tensor
+        (_keep_normalizer_buffers copies it back)."""
+        modules = chain(self.actor.modules(), self.critic.modules())
+        return [(m, m._std) for m in modules if isinstance(m, EmpiricalNormalization)]
+
     def _keep_normalizer_buffers(self) -> None:
         """EmpiricalNormalization.update rebinds `_std` to a new tensor; copy it back into the one the graphs read."""
         for module, recorded in self._normalizer_std:
@@ -305,6 +306,10 @@ class GraphedPPO(PPO):
         needs its optimizer flags fitted first: GraspGymRunner.load does that.)"""
         iteration = super().load(loaded_dict, load_cfg, strict)
         self._graph = None  # the optimizer's state tensors were replaced: record again on the next update
+        # a checkpoint may bring a critic's value normalizer the model was built without, or drop one
+        self._normalizer_std = self._normalizer_buffers()
+        if self._act_graph is not None:
+            self._act_graph = ActGraph(self, record=self.on_cuda)
         for group, lr in zip(self.optimizer.param_groups, self._group_lrs()):
             lr.fill_(float(group["lr"]))
             group["lr"] = lr

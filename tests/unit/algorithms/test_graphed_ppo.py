@@ -11,6 +11,7 @@ import pytest
 import torch
 from ppo_pair import NUM_ACTIONS, NUM_ENVS, STEPS, ppo_pair, rollout_obs
 from rsl_rl.algorithms import PPO
+from rsl_rl.modules import EmpiricalNormalization
 from rsl_rl.modules.distribution import BetaDistribution, GaussianDistribution
 from rsl_rl.storage import RolloutStorage
 from tensordict import TensorDict
@@ -182,6 +183,23 @@ def test_the_graphs_keep_reading_the_normalizer_std_after_an_update(fallback):
         assert module._std is std
         assert not torch.equal(std, old)  # the rollout moved the statistics
         torch.testing.assert_close(std, torch.sqrt(module._var))
+
+
+def test_a_value_normalizer_that_comes_with_a_checkpoint_is_kept_for_the_graphs_too():
+    # a critic built without value normalization loads a checkpoint saved with it (SpikingModel.load_state_dict
+    # makes the normalizer then): its std must stay the tensor the graphs read, like those built with the model
+    _, graphed = ppo_pair(num_learning_epochs=1, num_mini_batches=2)
+    assert graphed.critic.value_normalizer is None
+    saved = graphed.save()
+    normalizer = EmpiricalNormalization(1)
+    normalizer.update(torch.tensor([[100.0], [300.0]]))
+    saved["critic_state_dict"].update({f"value_normalizer.{k}": v for k, v in normalizer.state_dict().items()})
+    graphed.load(saved, None, strict=True)
+    module = graphed.critic.value_normalizer
+    std = module._std
+    graphed.update()  # the rollout's returns move the statistics, and EmpiricalNormalization.update rebinds _std
+    assert module._std is std
+    torch.testing.assert_close(std, torch.sqrt(module._var))
 
 
 def test_the_recordable_sample_draws_what_rsl_rl_s_sample_draws():
