@@ -10,6 +10,21 @@ import os
 from grasp_gym.cli import apply_args, configs_for, run_command
 
 
+def evaluation_config(args):
+    """The env config the evaluations run on: the task's play env config with the same --set overrides, then the
+    evaluation settings on top of them (the step not compiled, domain randomization from its full ranges while
+    training may ramp it, no pre-grasp starts while training may have them), one world per episode."""
+    import grasp_gym.envs  # noqa: F401  (registers the tasks)
+    from grasp_gym.config.play_variant import PLAY_NUM_ENVS, evaluation_settings
+    from grasp_gym.registry import task_registry
+
+    eval_cfg = task_registry.get_cfgs(args.task, play=True)[0]
+    apply_args(args, eval_cfg, task_registry.get_cfgs(args.task)[1])
+    evaluation_settings(eval_cfg)
+    eval_cfg.env.num_envs = min(args.eval_episodes, PLAY_NUM_ENVS)
+    return eval_cfg
+
+
 def speedrun(args, start: float) -> dict:
     """Build, warm up, train with evaluations, evaluate the final policy, the clock running from start (the
     script's first line); returns the result dict."""
@@ -20,7 +35,6 @@ def speedrun(args, start: float) -> dict:
     clock = Clock(start, args.sim_device)
     clock.lap("import_torch", sync=False)
     import grasp_gym.envs  # noqa: F401  (registers the tasks)
-    from grasp_gym.config.play_variant import PLAY_NUM_ENVS
     from grasp_gym.lab.card import card_name, card_slug
     from grasp_gym.paths import log_root, refuse_existing
     from grasp_gym.registry import task_registry
@@ -38,11 +52,7 @@ def speedrun(args, start: float) -> dict:
     checkpoint = os.path.join(log_root(), "speedrun", os.path.basename(path)[: -len(".json")] + ".pt")
     refuse_existing([path], args.force)
     metric = f"{args.metric}_rate"
-    # the evaluations run on the task's play env config (the step not compiled, domain randomization from its full
-    # ranges while training may ramp it), with the same --set overrides
-    eval_cfg = task_registry.get_cfgs(args.task, play=True)[0]
-    apply_args(args, eval_cfg, task_registry.get_cfgs(args.task)[1])
-    eval_cfg.env.num_envs = min(args.eval_episodes, PLAY_NUM_ENVS)
+    eval_cfg = evaluation_config(args)
     train_cfg.seed = set_seed(train_cfg.seed)
     clock.lap("configs")
     env = task_registry.make_env(args.task, env_cfg, args.sim_device)

@@ -8,13 +8,17 @@ PLAY_NUM_ENVS = 1000  # worlds of an evaluation on a GPU; on the CPU env.cpu_num
 
 
 def evaluation_settings(env_cfg) -> None:
-    """Set what every evaluation of a policy runs with: the step not compiled and domain randomization from its
-    full ranges."""
+    """Set what every evaluation of a policy runs with: the step not compiled, domain randomization from its full
+    ranges and no pre-grasp starts."""
     # an evaluation steps a few thousand times at most: ~0.5 ms saved a step does not repay ~25 s of compiling the
     # step on a fresh GPU (docs/performance.md)
     env_cfg.sim.compile_env_step = False
     # a ramp is for training: an evaluation draws from the task's full ranges
     env_cfg.domain_rand.ramp_from, env_cfg.domain_rand.ramp_steps = 1.0, 0
+    # pre-grasp starts are a training aid: a policy is measured from the task's own start
+    pre_grasp = getattr(env_cfg.init_state, "pre_grasp", None)
+    if pre_grasp is not None:
+        pre_grasp.share = 0.0
 
 
 def play_variant(env_cfg):

@@ -101,9 +101,8 @@ class BaseTask(TaskHooks, VecEnv):
         self.obs_builder = ObservationBuilder(cfg, dev)
         if self.domain_rand is not None and self.domain_rand.ramping:
             self.obs_builder.noise_gain = self.domain_rand.strength  # the ramp scales the noise too
-        self.episode_stats = EpisodeStats(
-            list(self.reward_scales) + self._episode_metric_names(), n, dev, cfg.env.log_interval
-        )
+        metrics = self._episode_metric_names()
+        self.episode_stats = EpisodeStats(list(self.reward_scales) + metrics, n, dev, cfg.env.log_interval, metrics)
         final = self.step_extras.setdefault("final", {})
         for i, name in enumerate(self.reward_scales):  # each term's sum over the ending episodes (evaluation)
             final[f"return_{name}"] = self.episode_stats.finished[i]
@@ -278,7 +277,7 @@ class BaseTask(TaskHooks, VecEnv):
         simulation."""
         if self.domain_rand is not None:
             if self.domain_rand.ramping:  # before the outcome is cleared: the finished episodes move the ramp
-                self.domain_rand.advance_ramp(mask, self._episode_outcome())
+                self.domain_rand.advance_ramp(mask & ~self.episode_stats.assisted, self._episode_outcome())
             self.domain_rand.resample(mask)  # first: the reset state may depend on them (the cube's rest height)
         if self.final_qpos is not None:  # the ending episodes' last state, for a video's last frame (record_video)
             torch.where(mask.unsqueeze(1), self.sim.qpos, self.final_qpos, out=self.final_qpos)

@@ -8,7 +8,9 @@ import torch
 class EpisodeStats:
     """Device-side episode bookkeeping with no host sync; emits window means every log_interval steps."""
 
-    def __init__(self, names: list, num_envs: int, device: torch.device, log_interval: int) -> None:
+    def __init__(
+        self, names: list, num_envs: int, device: torch.device, log_interval: int, metric_names: list = ()
+    ) -> None:
         self.names = list(names)
         self.log_interval = max(int(log_interval), 1)
         # one row per name: the end-of-episode bookkeeping is a few whole-matrix ops, not a few per name
@@ -21,6 +23,12 @@ class EpisodeStats:
         self._last = torch.zeros(len(self.names), device=device)
         self.window_episodes = torch.zeros((), device=device)
         self.window_nonfinite = torch.zeros((), device=device)
+        # episodes begun in a training aid's start (envs/franka/pre_grasp.py), set by the task's reset: the metrics
+        # (success flags) count the other episodes alone, so they stay the rate of the task's own start
+        self.assisted = torch.zeros(num_envs, dtype=torch.bool, device=device)
+        self._is_metric = torch.tensor([name in metric_names for name in self.names], device=device)
+        self.window_assisted = torch.zeros((), device=device)
+        self.logs_assisted = False  # a task with such starts sets it: the log then gives their share
 
     def add(self, name: str, value: torch.Tensor) -> None:
         """Add a per-env value (a reward term) to its running episode sum."""
@@ -28,8 +36,9 @@ class EpisodeStats:
 
     def accumulate_metrics(self, metrics: dict) -> None:
         """Keep the per-env episode maximum of each metric (flags: reached at least once)."""
+        own = (~self.assisted).float()
         for name, value in metrics.items():
-            torch.maximum(self.running[name], value.float(), out=self.running[name])
+            torch.maximum(self.running[name], value.float() * own, out=self.running[name])
 
     def finish(self, done: torch.Tensor, nonfinite: torch.Tensor) -> None:
         """Move the episodes ending now (done mask) into the window and `finished`, and clear their running values."""
@@ -38,6 +47,7 @@ class EpisodeStats:
         self._window += self._running @ d
         self._running.mul_(1.0 - d)
         self.window_episodes += d.sum()
+        self.window_assisted += (d * self.assisted.float()).sum()
         self.window_nonfinite += nonfinite.float().sum()
 
     def discard(self, mask: torch.Tensor) -> None:
@@ -48,8 +58,9 @@ class EpisodeStats:
         """Every log_interval steps: window means (last value where no episode ended) plus step_log()."""
         if step % self.log_interval != 0:
             return {}
-        count = self.window_episodes.clamp(min=1.0)
-        has = self.window_episodes > 0
+        own = self.window_episodes - self.window_assisted
+        count = torch.where(self._is_metric, own, self.window_episodes).clamp(min=1.0)
+        has = torch.where(self._is_metric, own, self.window_episodes) > 0
         means = torch.where(has, self._window / count, self._last)
         self._last.copy_(means)  # in place: a recorded step graph holds these buffers
         self._window.zero_()
@@ -58,7 +69,10 @@ class EpisodeStats:
             out[name if name.startswith(("rew_", "Success/", "Episode/")) else f"rew_{name}"] = means[i]
         out["Sim/nonfinite_resets"] = self.window_nonfinite.clone()
         out["Episode/finished"] = self.window_episodes.clone()
+        if self.logs_assisted:
+            out["Episode/assisted_share"] = self.window_assisted / self.window_episodes.clamp(min=1.0)
         self.window_episodes.zero_()
+        self.window_assisted.zero_()
         self.window_nonfinite.zero_()
         out.update(step_log())
         return out

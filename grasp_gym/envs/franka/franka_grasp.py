@@ -7,6 +7,7 @@ import torch
 from grasp_gym.envs.franka.franka_base import FrankaBase
 from grasp_gym.envs.franka.grasp_geometry import GraspGeometry, compute_geometry
 from grasp_gym.envs.franka.kinematics import quat_from_yaw
+from grasp_gym.envs.franka.pre_grasp import PreGraspStarts
 
 
 class FrankaGrasp(FrankaBase):
@@ -33,6 +34,12 @@ class FrankaGrasp(FrankaBase):
         self.lift_success = torch.zeros(n, dtype=torch.bool, device=dev)
         self.time_to_grasp = torch.full((n,), -1, dtype=torch.long, device=dev)
         self.geo: GraspGeometry | None = None
+        pre_grasp = self.cfg.init_state.pre_grasp
+        self.pre_grasp = None  # no solve and no draws where the share is 0: those runs compute what they did
+        if pre_grasp.share > 0:
+            home = self.default_qpos.cpu().numpy()
+            site, rest = self.site_ids["grip_site"], self.cube_rest_z
+            self.pre_grasp = PreGraspStarts(pre_grasp, mjm, home, self.arm_qadr, self.arm_vadr, site, rest, dev)
 
     def world_cube_half(self) -> torch.Tensor:
         """(n,) every world's cube half-edge, m (the scene's unless domain_rand.box_size sizes it)."""
@@ -84,6 +91,11 @@ class FrankaGrasp(FrankaBase):
         qpos[:, c + 2] = self.world_cube_rest_z()
         yaw = region["yaw"][0] + u[:, 2] * (region["yaw"][1] - region["yaw"][0])
         qpos[:, c + 3 : c + 7] = quat_from_yaw(yaw)
+        if self.pre_grasp is not None:
+            helped = self.pre_grasp.draw(qpos, ctrl, self.arm_qadr, self.arm_act, c, self.world_cube_rest_z())
+            assisted = self.episode_stats.assisted
+            torch.where(mask, helped, assisted, out=assisted)  # in place: a recorded step reads the buffer
+            self.episode_stats.logs_assisted = True
         return qpos, qvel, ctrl
 
     def _on_reset(self, mask: torch.Tensor) -> None:

@@ -26,6 +26,15 @@ class FrankaGraspCfg(FrankaBaseCfg):
     class init_state(FrankaBaseCfg.init_state):
         cube_region = {"x": [0.40, 0.65], "y": [-0.20, 0.20], "yaw": [-math.pi / 4, math.pi / 4]}
 
+        # a training aid, off here: this share of training episodes starts with the open fingers around the cube
+        # at one of the grid's points (envs/franka/pre_grasp.py); evaluations never do (config/play_variant.py)
+        class pre_grasp:
+            share = 0.0
+            grid_x = [0.45, 0.525, 0.60]  # m: the grip site's positions, inside cube_region
+            grid_y = [-0.15, 0.0, 0.15]
+            offset = 0.005  # m: the cube's uniform offset from the grip site in x and in y
+            yaw_noise = 0.1  # rad: the cube's uniform yaw about square to the closing axis
+
     class observations(FrankaBaseCfg.observations):
         policy = POLICY_TERMS
         critic = POLICY_TERMS + PRIVILEGED_TERMS

@@ -1,0 +1,96 @@
+"""Pre-grasp starts: a share of training episodes begins with the open fingers around the cube.
+
+A training aid against the task's trap (a policy that earns the approach terms and never closes on the cube, so
+never sees the grasp's reward): from such a start, closing the fingers is the only thing left to do, and the value of
+being there reaches back to the approach. It is the "start near the goal" of reverse curriculum generation (Florensa
+et al., CoRL 2017). Evaluations never use it (config/play_variant.py), and the success metrics of training count the
+episodes of the task's own start alone (EpisodeStats.assisted).
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import torch
+
+from grasp_gym.envs.franka.kinematics import quat_from_yaw
+
+
+def _rotation_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """World-frame rotation vector (small-angle) that turns the 3x3 rotation `current` towards `target`."""
+    return 0.5 * sum(np.cross(current[:, i], target[:, i]) for i in range(3))
+
+
+def solve_arm_poses(mjm, start_qpos, arm_qadr, arm_vadr, site_id, targets, iterations=400, damping=0.02):
+    """Arm joint angles (K, 7) that put the site at each target position (K, 3), m, with the orientation the site
+    has at start_qpos, by damped least squares on the CPU model (joint ranges respected); raises if one is missed by
+    more than 1 mm or 0.01 rad. Returns the joint angles and the closing-axis yaw (K,) of the site (its y axis)."""
+    data = mujoco.MjData(mjm)
+    data.qpos[:] = start_qpos
+    mujoco.mj_kinematics(mjm, data)
+    orientation = data.site_xmat[site_id].reshape(3, 3).copy()
+    jnt_of_q = {int(mjm.jnt_qposadr[j]): j for j in range(mjm.njnt)}
+    low = np.array([mjm.jnt_range[jnt_of_q[a]][0] for a in arm_qadr])
+    high = np.array([mjm.jnt_range[jnt_of_q[a]][1] for a in arm_qadr])
+    jacp, jacr = np.zeros((3, mjm.nv)), np.zeros((3, mjm.nv))
+    poses, yaws = [], []
+    for target in np.asarray(targets, dtype=float):
+        data.qpos[:] = start_qpos
+        for _ in range(iterations):
+            mujoco.mj_kinematics(mjm, data)
+            mujoco.mj_comPos(mjm, data)
+            rot = data.site_xmat[site_id].reshape(3, 3)
+            error = np.concatenate([target - data.site_xpos[site_id], _rotation_error(rot, orientation)])
+            if np.linalg.norm(error[:3]) < 1e-4 and np.linalg.norm(error[3:]) < 1e-3:
+                break
+            mujoco.mj_jacSite(mjm, data, jacp, jacr, site_id)
+            jac = np.vstack([jacp, jacr])[:, arm_vadr]
+            step = jac.T @ np.linalg.solve(jac @ jac.T + damping**2 * np.eye(6), error)
+            data.qpos[arm_qadr] = np.clip(data.qpos[arm_qadr] + step, low, high)
+        mujoco.mj_kinematics(mjm, data)
+        rot = data.site_xmat[site_id].reshape(3, 3)
+        miss = np.linalg.norm(target - data.site_xpos[site_id]), np.linalg.norm(_rotation_error(rot, orientation))
+        if miss[0] > 1e-3 or miss[1] > 1e-2:
+            raise ValueError(
+                f"init_state.pre_grasp: no arm pose puts the grip site at {target.round(3).tolist()} pointing as at "
+                f"home (missed by {miss[0] * 1000:.1f} mm, {miss[1]:.3f} rad): choose grid points the arm reaches"
+            )
+        poses.append(data.qpos[arm_qadr].copy())
+        yaws.append(math.atan2(rot[1, 1], rot[0, 1]))
+    return np.stack(poses), np.array(yaws)
+
+
+class PreGraspStarts:
+    """The arm poses of the grid of init_state.pre_grasp (grip site at the cube's centre height, pointing as at
+    home), solved once, and the draw that puts a share of resets into one of them with the cube between the open
+    fingers, its faces square to the closing axis up to the yaw noise."""
+
+    def __init__(self, cfg, mjm, home_qpos, arm_qadr, arm_vadr, site_id, cube_centre_z: float, device) -> None:
+        self.share = float(cfg.share)
+        self.offset, self.yaw_noise = float(cfg.offset), float(cfg.yaw_noise)
+        grid = [(x, y, cube_centre_z) for x in cfg.grid_x for y in cfg.grid_y]
+        arm = [int(a) for a in arm_qadr]
+        q, yaw = solve_arm_poses(mjm, home_qpos, arm, [int(v) for v in arm_vadr], site_id, grid)
+        self.arm_qpos = torch.as_tensor(q, dtype=torch.float, device=device)
+        self.cube_xy = torch.as_tensor([g[:2] for g in grid], dtype=torch.float, device=device)
+        self.cube_yaw = torch.as_tensor(yaw, dtype=torch.float, device=device)
+
+    def draw(self, qpos, ctrl, arm_qadr, arm_act, cube_qadr: int, cube_rest_z) -> torch.Tensor:
+        """Overwrite qpos and ctrl (full batch, in place) with a pre-grasp start in a share of the worlds; returns
+        the (n,) bool of those worlds. The fingers stay as the arm's reset left them (open)."""
+        n, dev = qpos.shape[0], qpos.device
+        chosen = torch.rand(n, device=dev) < self.share
+        k = torch.randint(len(self.cube_xy), (n,), device=dev)
+        u = 2.0 * torch.rand(n, 3, device=dev) - 1.0
+        c = chosen.unsqueeze(1)
+        arm = self.arm_qpos[k]
+        qpos[:, arm_qadr] = torch.where(c, arm, qpos[:, arm_qadr])
+        ctrl[:, arm_act] = torch.where(c, arm, ctrl[:, arm_act])
+        xy = self.cube_xy[k] + self.offset * u[:, :2]
+        qpos[:, cube_qadr : cube_qadr + 2] = torch.where(c, xy, qpos[:, cube_qadr : cube_qadr + 2])
+        qpos[:, cube_qadr + 2] = torch.where(chosen, cube_rest_z, qpos[:, cube_qadr + 2])
+        quat = quat_from_yaw(self.cube_yaw[k] + self.yaw_noise * u[:, 2])
+        qpos[:, cube_qadr + 3 : cube_qadr + 7] = torch.where(c, quat, qpos[:, cube_qadr + 3 : cube_qadr + 7])
+        return chosen
