@@ -1,15 +1,16 @@
-# The next GPU session's calls, each started the moment the last returns (the machine stays warm 30 s), after
+# The GPU session's calls, each started the moment the last returns (the machine stays warm 30 s), after
 # `../shared/gpu/prepare` has packed .gpu/part1 and .gpu/part2 and `bash .gpu/part1/take` (carry .gpu/part1) ran.
-# The call that installs also pays the cold compile (115 s at start-up on the H100 on 2026-12-22, against 21 s warm),
-# so it runs the short question; five runs of 300 iterations took 445 s warm and would not fit a 600 s call cold.
-#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh novn franka_grasp_snn 150 4 6 -- --set train.critic.value_normalization=False   (carry .gpu/part2; ~300 s)
-#   bash .../sweep.sh seeds_a franka_grasp_snn 300 1 2 3 4 5      (~450 s)
-#   bash .../sweep.sh seeds_b franka_grasp_snn 300 6 7 8 9 10     (~450 s; then on the CPU, the 10-seed sweep at one commit:
-#     experiment.py sweep-report --speedruns seeds_a/speedrun/*.json seeds_b/speedrun/*.json --out results/<date>_<card>_seeds)
-#   bash .../sweep.sh vanilla franka_grasp_snn_vanilla 300 1 2 3  (~350 s: the 2x2 row the default change owes)
-#   bash .../sweep.sh ann franka_grasp_ann 300 1 2 3 4 5          (then 6-10, the DR and the LCC tasks' five, as time allows)
-#   bash .../sweep.sh pick franka_pick_snn 300 1 2 3 -- --metric pick   (issue 28: every pick run so far had no VN and
-#     episodes in step; then franka_pick_snn_dr, issue 27)
+# The call that installs also pays the cold compile (115 s at start-up on the H100 on 2026-12-22, against 21-33 s
+# warm), so it runs the short question; five runs of 300 iterations took 503-517 s warm and would not fit a 600 s
+# call cold. Run on 2026-12-22 (fifth session): novn, seeds_a, seeds_b (results/2026-12-22_h100_sweep10/).
+# Next, the pre-grasp starts of results/2026-12-22_cpu_pre_grasp/ (seed 6 failed at today's defaults):
+#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pg6 franka_grasp_snn 150 6 -- --set init_state.pre_grasp.share=0.25   (carry .gpu/part2; ~250 s)
+#   bash .../sweep.sh pg_a franka_grasp_snn 300 1 2 3 4 5 -- --set init_state.pre_grasp.share=0.25   (~520 s)
+#   bash .../sweep.sh pg_b franka_grasp_snn 300 6 7 8 9 10 -- --set init_state.pre_grasp.share=0.25  (~520 s; then on the CPU
+#     experiment.py sweep-report --speedruns pg_a/speedrun/*.json pg_b/speedrun/*.json --out results/<date>_<card>_pre_grasp)
+# and after them, as budget allows: vanilla franka_grasp_snn_vanilla 300 1 2 3 (the 2x2 row the VN default owes),
+# ann franka_grasp_ann 300 1..10, the DR and LCC tasks' five, pick franka_pick_snn 300 1 2 3 -- --metric pick.
+# Every run's checkpoint comes back in NAME.tgz (speedrun/*.pt), for play.py --geometry on the CPU.
 # LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s, and each run's
 # training ends in time to write its result.
 T0=$(date +%s)
@@ -25,4 +26,8 @@ limit=${LIMIT_S:-$((575 - $(date +%s) + T0))}
 startup=$([ "${INSTALL:-0}" = 1 ] && echo 120 || echo 30)
 timeout "$limit" python3 scripts/experiment.py sweep --task "$task" --seeds "${seeds[@]}" --parallel ${#seeds[@]} \
   --max_iterations "$its" --max_train_s $((limit - startup - 90)) --out /tmp/gpujobs/$name "$@"
+# the runs' policies too (a few hundred kB each), so a failing one can be played on the CPU
+for j in /tmp/gpujobs/$name/speedrun/*.json; do
+  cp "$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["checkpoint"])' "$j")" /tmp/gpujobs/$name/speedrun/ 2>/dev/null
+done
 tar -C /tmp/gpujobs -czf $OUT/$name.tgz $name
