@@ -102,7 +102,9 @@ class BaseTask(TaskHooks, VecEnv):
         if self.domain_rand is not None and self.domain_rand.ramping:
             self.obs_builder.noise_gain = self.domain_rand.strength  # the ramp scales the noise too
         metrics = self._episode_metric_names()
-        self.episode_stats = EpisodeStats(list(self.reward_scales) + metrics, n, dev, cfg.env.log_interval, metrics)
+        self.episode_stats = EpisodeStats(
+            list(self.reward_scales) + metrics, n, dev, cfg.env.log_interval, metrics, self._has_assisted_starts()
+        )
         final = self.step_extras.setdefault("final", {})
         for i, name in enumerate(self.reward_scales):  # each term's sum over the ending episodes (evaluation)
             final[f"return_{name}"] = self.episode_stats.finished[i]

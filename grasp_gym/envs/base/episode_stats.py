@@ -9,7 +9,13 @@ class EpisodeStats:
     """Device-side episode bookkeeping with no host sync; emits window means every log_interval steps."""
 
     def __init__(
-        self, names: list, num_envs: int, device: torch.device, log_interval: int, metric_names: list = ()
+        self,
+        names: list,
+        num_envs: int,
+        device: torch.device,
+        log_interval: int,
+        metric_names: list = (),
+        logs_assisted: bool = False,
     ) -> None:
         self.names = list(names)
         self.log_interval = max(int(log_interval), 1)
@@ -28,7 +34,7 @@ class EpisodeStats:
         self.assisted = torch.zeros(num_envs, dtype=torch.bool, device=device)
         self._is_metric = torch.tensor([name in metric_names for name in self.names], device=device)
         self.window_assisted = torch.zeros((), device=device)
-        self.logs_assisted = False  # a task with such starts sets it: the log then gives their share
+        self.logs_assisted = logs_assisted  # a task with such starts: the log gives their share
 
     def add(self, name: str, value: torch.Tensor) -> None:
         """Add a per-env value (a reward term) to its running episode sum."""

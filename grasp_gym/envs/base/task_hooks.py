@@ -41,6 +41,11 @@ class TaskHooks:
     def _observation_terms(self) -> dict:
         raise NotImplementedError(f"{type(self).__name__} must return its observation terms")
 
+    def _has_assisted_starts(self) -> bool:
+        """Whether some training episodes start in a training aid's state (the grasp task's pre-grasp starts): the
+        task then marks them in episode_stats.assisted at reset, and the log gives their share."""
+        return False
+
     def _episode_metric_names(self) -> list:
         """Names of per-episode metrics besides reward terms (e.g. success flags)."""
         return []

@@ -95,7 +95,6 @@ class FrankaGrasp(FrankaBase):
             helped = self.pre_grasp.draw(qpos, ctrl, self.arm_qadr, self.arm_act, c, self.world_cube_rest_z())
             assisted = self.episode_stats.assisted
             torch.where(mask, helped, assisted, out=assisted)  # in place: a recorded step reads the buffer
-            self.episode_stats.logs_assisted = True
         return qpos, qvel, ctrl
 
     def _on_reset(self, mask: torch.Tensor) -> None:
@@ -115,6 +114,9 @@ class FrankaGrasp(FrankaBase):
         self.grasp_success |= self.grasp_streak >= hold
         self.lift_success |= geo.lifted & (self.grasp_streak >= hold)
         super().check_termination()
+
+    def _has_assisted_starts(self) -> bool:
+        return self.pre_grasp is not None
 
     def _episode_outcome(self) -> dict:
         return {

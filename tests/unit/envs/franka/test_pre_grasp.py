@@ -77,8 +77,7 @@ def test_a_speedrun_evaluates_from_the_tasks_own_start_whatever_set_gives_traini
 
 
 def test_success_metrics_count_the_episodes_of_the_tasks_own_start():
-    stats = EpisodeStats(["prox", "Success/grasp"], 4, torch.device("cpu"), 1, ["Success/grasp"])
-    stats.logs_assisted = True
+    stats = EpisodeStats(["prox", "Success/grasp"], 4, torch.device("cpu"), 1, ["Success/grasp"], True)
     stats.assisted.copy_(torch.tensor([True, False, False, True]))
     stats.add("prox", torch.tensor([1.0, 2.0, 3.0, 6.0]))
     stats.accumulate_metrics({"Success/grasp": torch.tensor([True, True, False, True])})
