@@ -64,10 +64,10 @@ class EpisodeStats:
         """Every log_interval steps: window means (last value where no episode ended) plus step_log()."""
         if step % self.log_interval != 0:
             return {}
+        # a metric's episodes are those of the task's own start; a reward term's are all
         own = self.window_episodes - self.window_assisted
-        count = torch.where(self._is_metric, own, self.window_episodes).clamp(min=1.0)
-        has = torch.where(self._is_metric, own, self.window_episodes) > 0
-        means = torch.where(has, self._window / count, self._last)
+        episodes = torch.where(self._is_metric, own, self.window_episodes)
+        means = torch.where(episodes > 0, self._window / episodes.clamp(min=1.0), self._last)
         self._last.copy_(means)  # in place: a recorded step graph holds these buffers
         self._window.zero_()
         out = {}

@@ -37,9 +37,9 @@ class FrankaGrasp(FrankaBase):
         pre_grasp = self.cfg.init_state.pre_grasp
         self.pre_grasp = None  # no solve and no draws where the share is 0: those runs compute what they did
         if pre_grasp.share > 0:
-            home = self.default_qpos.cpu().numpy()
+            home, joints = self.default_qpos.cpu().numpy(), self.arm_joint_ids.cpu().numpy()
             site, rest = self.site_ids["grip_site"], self.cube_rest_z
-            self.pre_grasp = PreGraspStarts(pre_grasp, mjm, home, self.arm_qadr, self.arm_vadr, site, rest, dev)
+            self.pre_grasp = PreGraspStarts(pre_grasp, mjm, home, joints, site, rest, dev)
 
     def world_cube_half(self) -> torch.Tensor:
         """(n,) every world's cube half-edge, m (the scene's unless domain_rand.box_size sizes it)."""

@@ -15,7 +15,7 @@ import mujoco
 import numpy as np
 import torch
 
-from grasp_gym.envs.franka.kinematics import quat_from_yaw
+from grasp_gym.envs.franka.kinematics import damped_least_squares, quat_from_yaw
 
 
 def _rotation_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -23,17 +23,17 @@ def _rotation_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
     return 0.5 * sum(np.cross(current[:, i], target[:, i]) for i in range(3))
 
 
-def solve_arm_poses(mjm, start_qpos, arm_qadr, arm_vadr, site_id, targets, iterations=400, damping=0.02):
-    """Arm joint angles (K, 7) that put the site at each target position (K, 3), m, with the orientation the site
-    has at start_qpos, by damped least squares on the CPU model (joint ranges respected); raises if one is missed by
-    more than 1 mm or 0.01 rad. Returns the joint angles and the closing-axis yaw (K,) of the site (its y axis)."""
+def solve_arm_poses(mjm, start_qpos, joint_ids, site_id, targets, iterations=400, damping=0.02):
+    """Angles (K, n) of the hinge joints joint_ids that put the site at each target position (K, 3), m, with the
+    orientation the site has at start_qpos: damped least squares on the CPU model, within the joints' ranges; raises
+    if one is missed by more than 1 mm or 0.01 rad. Returns the angles and the closing-axis yaw (K,) of the site
+    (its y axis)."""
+    qadr, vadr = mjm.jnt_qposadr[joint_ids], mjm.jnt_dofadr[joint_ids]
+    low, high = mjm.jnt_range[joint_ids, 0], mjm.jnt_range[joint_ids, 1]
     data = mujoco.MjData(mjm)
     data.qpos[:] = start_qpos
     mujoco.mj_kinematics(mjm, data)
     orientation = data.site_xmat[site_id].reshape(3, 3).copy()
-    jnt_of_q = {int(mjm.jnt_qposadr[j]): j for j in range(mjm.njnt)}
-    low = np.array([mjm.jnt_range[jnt_of_q[a]][0] for a in arm_qadr])
-    high = np.array([mjm.jnt_range[jnt_of_q[a]][1] for a in arm_qadr])
     jacp, jacr = np.zeros((3, mjm.nv)), np.zeros((3, mjm.nv))
     poses, yaws = [], []
     for target in np.asarray(targets, dtype=float):
@@ -46,9 +46,9 @@ def solve_arm_poses(mjm, start_qpos, arm_qadr, arm_vadr, site_id, targets, itera
             if np.linalg.norm(error[:3]) < 1e-4 and np.linalg.norm(error[3:]) < 1e-3:
                 break
             mujoco.mj_jacSite(mjm, data, jacp, jacr, site_id)
-            jac = np.vstack([jacp, jacr])[:, arm_vadr]
-            step = jac.T @ np.linalg.solve(jac @ jac.T + damping**2 * np.eye(6), error)
-            data.qpos[arm_qadr] = np.clip(data.qpos[arm_qadr] + step, low, high)
+            jac = torch.as_tensor(np.vstack([jacp, jacr])[:, vadr]).unsqueeze(0)
+            step = damped_least_squares(jac, torch.as_tensor(error).unsqueeze(0), damping)[0].numpy()
+            data.qpos[qadr] = np.clip(data.qpos[qadr] + step, low, high)
         mujoco.mj_kinematics(mjm, data)
         rot = data.site_xmat[site_id].reshape(3, 3)
         miss = np.linalg.norm(target - data.site_xpos[site_id]), np.linalg.norm(_rotation_error(rot, orientation))
@@ -57,7 +57,7 @@ def solve_arm_poses(mjm, start_qpos, arm_qadr, arm_vadr, site_id, targets, itera
                 f"init_state.pre_grasp: no arm pose puts the grip site at {target.round(3).tolist()} pointing as at "
                 f"home (missed by {miss[0] * 1000:.1f} mm, {miss[1]:.3f} rad): choose grid points the arm reaches"
             )
-        poses.append(data.qpos[arm_qadr].copy())
+        poses.append(data.qpos[qadr].copy())
         yaws.append(math.atan2(rot[1, 1], rot[0, 1]))
     return np.stack(poses), np.array(yaws)
 
@@ -67,12 +67,11 @@ class PreGraspStarts:
     home), solved once, and the draw that puts a share of resets into one of them with the cube between the open
     fingers, its faces square to the closing axis up to the yaw noise."""
 
-    def __init__(self, cfg, mjm, home_qpos, arm_qadr, arm_vadr, site_id, cube_centre_z: float, device) -> None:
+    def __init__(self, cfg, mjm, home_qpos, arm_joint_ids, site_id, cube_centre_z: float, device) -> None:
         self.share = float(cfg.share)
         self.offset, self.yaw_noise = float(cfg.offset), float(cfg.yaw_noise)
         grid = [(x, y, cube_centre_z) for x in cfg.grid_x for y in cfg.grid_y]
-        arm = [int(a) for a in arm_qadr]
-        q, yaw = solve_arm_poses(mjm, home_qpos, arm, [int(v) for v in arm_vadr], site_id, grid)
+        q, yaw = solve_arm_poses(mjm, home_qpos, arm_joint_ids, site_id, grid)
         self.arm_qpos = torch.as_tensor(q, dtype=torch.float, device=device)
         self.cube_xy = torch.as_tensor([g[:2] for g in grid], dtype=torch.float, device=device)
         self.cube_yaw = torch.as_tensor(yaw, dtype=torch.float, device=device)

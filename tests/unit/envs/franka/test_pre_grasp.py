@@ -91,7 +91,6 @@ def test_success_metrics_count_the_episodes_of_the_tasks_own_start():
 
 def test_a_grid_point_out_of_reach_is_refused_by_name(helped_env):
     env = helped_env
-    home = env.default_qpos.numpy()
-    arm_q, arm_v = env.arm_qadr.tolist(), env.arm_vadr.tolist()
+    home, joints = env.default_qpos.numpy(), env.arm_joint_ids.numpy()
     with pytest.raises(ValueError, match=r"init_state.pre_grasp: no arm pose .*\[1.5, 0.0, 0.025\]"):
-        solve_arm_poses(env.mj_model, home, arm_q, arm_v, env.site_ids["grip_site"], [[1.5, 0.0, 0.025]])
+        solve_arm_poses(env.mj_model, home, joints, env.site_ids["grip_site"], [[1.5, 0.0, 0.025]])
