@@ -27,6 +27,8 @@ RANGES = {
     "normalization.clip_observations": [(">", 0)],
     "noise.noise_level": [(">=", 0)],
     "success.hold_steps": [(">=", 1)],
+    "rewards.grip_geom.close_radius": [(">=", 0)],
+    "rewards.grip_geom.open_ramp": [(">=", 0)],
     "viewer.env_id": [(">=", 0)],
     "train.seed": [(">=", -1)],
     "train.runner.num_steps_per_env": [(">=", 1)],

@@ -175,13 +175,20 @@ class FrankaGrasp(FrankaBase):
             + axis_offset_weight * (1 - torch.tanh(axis_offset_sharpness * (g.dx + g.dy)))
         )
 
-    def target_opening(self, open_width: float, close_radius: float) -> torch.Tensor:
-        """g* per env (m): open_width while approaching, the world's cube width once the pads' midpoint is within
-        close_radius of the cube centre in xy and in height."""
+    def target_opening(self, open_width: float, close_radius: float, open_ramp: float = 0.0) -> torch.Tensor:
+        """g* per env (m): the world's cube width once the pads' midpoint is within close_radius of the cube centre
+        in xy and in height, open_width from close_radius + open_ramp out, linear in between (0: a step).
+
+        The step leaves a ridge at close_radius: a policy that steps in with open fingers loses most of the opening
+        reward at once, and one that learned to stay outside never meets a grasp (docs/diagnostics.md)."""
         g = self.geo
-        positioned = (g.d_align < close_radius) & (torch.abs(g.z_mid - g.z_cube) < close_radius)
         width = (2.0 * self.world_cube_half()).expand_as(g.opening)
-        return torch.where(positioned, width, torch.full_like(g.opening, open_width))
+        if open_ramp <= 0.0:
+            positioned = (g.d_align < close_radius) & (torch.abs(g.z_mid - g.z_cube) < close_radius)
+            return torch.where(positioned, width, torch.full_like(g.opening, open_width))
+        reach = torch.maximum(g.d_align, torch.abs(g.z_mid - g.z_cube))  # the positioning box's size
+        share_open = torch.clamp((reach - close_radius) / open_ramp, 0.0, 1.0)
+        return width + share_open * (open_width - width)
 
     def _reward_grip_geom(
         self,
@@ -194,10 +201,11 @@ class FrankaGrasp(FrankaBase):
         opening_sharpness: float,
         open_width: float,
         close_radius: float,
+        open_ramp: float,
     ) -> torch.Tensor:
         """beta1(1-tanh(xi1|z_lf-z_rf|)) + beta2(1-tanh(xi2|z_mid-z_cube|)) + beta3 exp(-xi3|g-g*|)."""
         g = self.geo
-        opening_error = torch.abs(g.opening - self.target_opening(open_width, close_radius))
+        opening_error = torch.abs(g.opening - self.target_opening(open_width, close_radius, open_ramp))
         return (
             level_pads_weight * (1 - torch.tanh(level_pads_sharpness * torch.abs(g.z_lf - g.z_rf)))
             + pad_height_weight * (1 - torch.tanh(pad_height_sharpness * torch.abs(g.z_mid - g.z_cube)))

@@ -80,6 +80,7 @@ class FrankaGraspCfg(FrankaBaseCfg):
             opening_sharpness = 50.0  # xi3, 1/m
             open_width = 0.08  # m, the target opening g* while approaching (fully open)
             close_radius = 0.02  # m: with the pads' midpoint this close to the cube (xy and height), g* = cube width
+            open_ramp = 0.0  # m beyond close_radius over which g* opens linearly to open_width (0: a step)
 
         class task:  # r_task = gamma x 1_grasped x varsigma
             scale = 1.0

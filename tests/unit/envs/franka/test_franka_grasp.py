@@ -1,6 +1,7 @@
 """The Franka grasp task on the CPU: reward terms by hand, delta observation, IK, a scripted grasp, termination."""
 
 import dataclasses
+import math
 
 import mujoco
 import numpy as np
@@ -38,6 +39,7 @@ GRIP_GEOM = dict(
     opening_sharpness=50.0,
     open_width=0.05,  # g* while not positioned: the pads are 5 cm above the cube centre below
     close_radius=0.02,
+    open_ramp=0.0,
 )
 POSE = dict(verticality_weight=1.0, yaw_alignment_weight=1.0, yaw_alignment_sharpness=5.0)
 POSE_PENALTY = dict(yaw_misalignment_weight=1.0, tilt_weight=2.0, penalty_factor=0.5)
@@ -63,6 +65,35 @@ def test_grip_geom_by_hand(grasp_env):
     env.geo = _geometry_with(env, z_lf=0.03, z_rf=0.02, z_mid=0.075, z_cube=0.025, opening=0.07)
     # (1 - tanh(50*0.01)) + (1 - tanh(20*0.05)) + exp(-50*0.02) = 0.5378828 + 0.2384058 + 0.3678794
     assert torch.allclose(env._reward_grip_geom(**GRIP_GEOM), torch.full((8,), 1.1441680), atol=1e-6)
+
+
+def test_target_opening_steps_or_ramps_from_the_cube_width_to_open(grasp_env):
+    env = grasp_env
+    width = 2.0 * env.world_cube_half()[0].item()
+    # the positioning box's size max(d_align, |z_mid - z_cube|) per env: 0.01, 0.03, 0.03 (by height), 0.05
+    z_cube = env.geo.z_cube
+    env.geo = _geometry_with(
+        env, d_align=torch.tensor([0.01, 0.03, 0.005, 0.05] * 2), z_mid=z_cube + torch.tensor([0, 0, 0.03, 0] * 2)
+    )
+    step = env.target_opening(0.08, 0.02)
+    assert step.tolist() == pytest.approx([width, 0.08, 0.08, 0.08] * 2)
+    # a 2 cm ramp: g* half-way open at 3 cm, fully open from 4 cm
+    ramp = env.target_opening(0.08, 0.02, open_ramp=0.02)
+    half = width + 0.5 * (0.08 - width)
+    assert ramp.tolist() == pytest.approx([width, half, half, 0.08] * 2, abs=1e-6)
+
+
+def test_the_ramp_leaves_no_ridge_at_close_radius(grasp_env):
+    env = grasp_env
+    # fingers fully open, just outside and just inside the box: the step drops the opening reward, the ramp not
+    env.geo = _geometry_with(env, d_align=torch.tensor([0.0201, 0.0199] * 4), z_mid=env.geo.z_cube, opening=0.08)
+    only_opening = {**GRIP_GEOM, "level_pads_weight": 0.0, "pad_height_weight": 0.0, "open_width": 0.08}
+    out_step, in_step = env._reward_grip_geom(**only_opening)[:2].tolist()
+    width = 2.0 * env.world_cube_half()[0].item()
+    assert (out_step, in_step) == pytest.approx((1.0, math.exp(-50.0 * (0.08 - width))), abs=1e-6)
+    out_ramp, in_ramp = env._reward_grip_geom(**{**only_opening, "open_ramp": 0.02})[:2].tolist()
+    # g* = width + share x (0.08 - width), share 0.005 outside and 0 inside: the two differ by under 1 %
+    assert (out_ramp, in_ramp) == pytest.approx((math.exp(-50.0 * 0.995 * (0.08 - width)), in_step), rel=1e-4)
 
 
 def test_task_pose_and_penalty_by_hand(grasp_env):
