@@ -16,6 +16,7 @@ TASK, GRIPPER = "franka_grasp_snn", 6  # the ee action's last entry
 
 
 def main(path: str) -> None:
+    """Print the std and the gripper command at four decisions of one episode for the checkpoint at path."""
     args = parse_args(argv=[f"--task={TASK}", "--headless", "--num_envs=32", "--sim_device=cpu", "--rl_device=cpu"])
     env_cfg, train_cfg = configs_for(args, play=True)
     set_seed(1)
@@ -32,7 +33,8 @@ def main(path: str) -> None:
             action = policy(obs)
             if decision in (20, 50, 100, 200):
                 g = action[:, GRIPPER]
-                print(f"  decision {decision}: gripper command mean {g.mean():+.2f} (min {g.min():+.2f}, max {g.max():+.2f})")
+                spread = f"min {g.min():+.2f}, max {g.max():+.2f}"
+                print(f"  decision {decision}: gripper command mean {g.mean():+.2f} ({spread})")
             obs, *_ = env.step(action)
 
 
