@@ -37,6 +37,11 @@ from grasp_gym.algorithms.update_buffers import flat_sources, run_undone, zeroed
 _LR_MIN, _LR_MAX, _LR_FACTOR = 1e-5, 1e-2, 1.5
 
 
+def bound_loss(mean: torch.Tensor, soft_bound: float) -> torch.Tensor:
+    """Mean over the batch of sum over actions of (|mean| - soft_bound)^2 where |mean| exceeds soft_bound."""
+    return torch.relu(mean.abs() - soft_bound).square().sum(dim=-1).mean()
+
+
 class GraphedPPO(PPO):
     """PPO whose update makes one host read per call; on CUDA each mini-batch step is a replayed CUDA graph."""
 
@@ -50,20 +55,38 @@ class GraphedPPO(PPO):
         cuda_graph_act: bool = False,
         critic_learning_rate: float | None = None,
         diagnostics_interval: int = 5,
+        bounds_loss_coef: float = 0.0,
+        bounds_soft_bound: float = 1.0,
         **kwargs,
     ) -> None:
         """rsl-rl's PPO arguments, plus cuda_graph (False: the same sync-free step, launched eagerly),
         cuda_graph_act (the rollout's act from static buffers, recorded as a CUDA graph on CUDA: act_graph.py),
         critic_learning_rate (None: the critic shares the actor's KL-adapted rate, as in rsl-rl; a number: the
         critic steps at that fixed rate while the KL rule adapts the actor's alone) and diagnostics_interval
-        (every how many updates `diagnostics` is measured: algorithms/diagnostics.py; 0 = never)."""
+        (every how many updates `diagnostics` is measured: algorithms/diagnostics.py; 0 = never).
+
+        bounds_loss_coef adds coef x sum over actions of (|mean| - bounds_soft_bound)^2 where the action mean lies
+        beyond the soft bound (rl_games' bound loss, `a2c_continuous.py`): a mean past the env's clip gets no
+        gradient from the returns, since every action beyond the clip acts the same (docs/diagnostics.md)."""
         if optimizer != "adam":
             raise ValueError(f"GraphedPPO steps a capturable Adam; optimizer must be 'adam', got {optimizer!r}.")
         if critic_learning_rate is not None and not critic_learning_rate > 0:
             raise ValueError(f"critic_learning_rate must be positive or None, got {critic_learning_rate!r}.")
         if diagnostics_interval < 0:
             raise ValueError(f"diagnostics_interval must be >= 0, got {diagnostics_interval}.")
+        if not (bounds_loss_coef >= 0.0 and bounds_soft_bound > 0.0):
+            raise ValueError(
+                f"bounds_loss_coef must be >= 0 and bounds_soft_bound > 0, got {bounds_loss_coef!r}, "
+                f"{bounds_soft_bound!r}."
+            )
         super().__init__(actor, critic, storage, optimizer=optimizer, **kwargs)
+        self.bounds_loss_coef, self.bounds_soft_bound = float(bounds_loss_coef), float(bounds_soft_bound)
+        if self.bounds_loss_coef and self._falls_back():
+            raise ValueError(
+                "bounds_loss_coef is part of GraphedPPO's own step, which this configuration does not "
+                "run (recurrent models, RND, symmetry, several GPUs, mixed precision or per-mini-batch "
+                "advantage normalization): set it to 0"
+            )
         self.on_cuda = torch.device(self.device).type == "cuda"
         self.cuda_graph = cuda_graph and self.on_cuda
         self.lr_tensor = torch.tensor(float(self.learning_rate), device=self.device)
@@ -264,6 +287,9 @@ class GraphedPPO(PPO):
         else:
             value_loss = (b["returns"] - values).pow(2).mean()
         loss = surrogate_loss + self.value_loss_coef * value_loss - self.entropy_coef * entropy.mean()
+        if self.bounds_loss_coef:
+            mean = self.actor.output_distribution_params[0]
+            loss = loss + self.bounds_loss_coef * bound_loss(mean, self.bounds_soft_bound)
         loss.backward()
         nn.utils.clip_grad_norm_(self.actor.parameters(), self.max_grad_norm)
         nn.utils.clip_grad_norm_(self.critic.parameters(), self.max_grad_norm)

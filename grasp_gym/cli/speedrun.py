@@ -138,6 +138,13 @@ def speedrun_or_summary(args, start: float) -> str:
         return markdown_table(results)
     if args.chunk < 1 or args.eval_episodes < 1 or args.max_train_s <= 0:
         raise ValueError("--chunk, --eval_episodes and --max_train_s must be positive")
+    flags = ("resume", "load_run", "checkpoint", "checkpoint_path")
+    loading = [flag for flag in flags if getattr(args, flag) is not None and getattr(args, flag) is not False]
+    if loading:  # otherwise --checkpoint_path alone would be ignored and the run timed from scratch in silence
+        raise ValueError(
+            f"speedrun.py times a training from scratch: --{', --'.join(loading)} belong to train.py "
+            "(resume there, then evaluate with play.py)"
+        )
     return markdown_table([speedrun(args, start)])
 
 

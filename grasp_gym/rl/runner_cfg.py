@@ -24,7 +24,14 @@ RUNNER_KEYS = (
 )
 
 # GraphedPPO arguments that rsl-rl's PPO does not take
-GRAPHED_PPO_KEYS = ("cuda_graph", "cuda_graph_act", "critic_learning_rate", "diagnostics_interval")
+GRAPHED_PPO_KEYS = (
+    "cuda_graph",
+    "cuda_graph_act",
+    "critic_learning_rate",
+    "diagnostics_interval",
+    "bounds_loss_coef",
+    "bounds_soft_bound",
+)
 
 
 def train_cfg_to_runner_dict(train_cfg) -> dict:
@@ -56,5 +63,9 @@ def _drop_graphed_ppo_keys_unless_graphed(algorithm: dict) -> None:
     except (ImportError, AttributeError, ValueError):
         return  # the runner reports the unknown class itself
     if not (isinstance(cls, type) and issubclass(cls, GraphedPPO)):
+        if algorithm.get("bounds_loss_coef"):
+            raise ValueError(
+                f"algorithm.bounds_loss_coef is GraphedPPO's; {algorithm['class_name']} has none: set it to 0"
+            )
         for key in keys:
             algorithm.pop(key)

@@ -60,3 +60,6 @@ def test_speedrun_writes_phases_points_and_time_to_thresholds(tmp_path):
     assert result["best"]["reach_rate"] == max(pt["reach_rate"] for pt in result["points"])
     again = run_script("speedrun.py", *args, log_dir=tmp_path)
     assert again.returncode == 2 and "exists: pass --force to replace it" in again.stderr
+    resumed = run_script("speedrun.py", *args, "--force", "--checkpoint_path", result["checkpoint"], log_dir=tmp_path)
+    assert resumed.returncode == 2 and "--checkpoint_path belong to train.py" in resumed.stderr
+    assert os.path.isfile(result["checkpoint"])  # refused before anything was replaced

@@ -137,6 +137,9 @@ class BaseTaskCfgPPO(BaseConfig):
         # GraphedPPO only: None = the critic steps at the actor's KL-adapted rate (rsl-rl); a number = its own fixed one
         critic_learning_rate = None
         diagnostics_interval = 5  # GraphedPPO only: updates between training diagnostics (docs/diagnostics.md); 0 = off
+        # GraphedPPO only: a loss on action means beyond +-bounds_soft_bound (the env clips at control.clip_actions = 1)
+        bounds_loss_coef = 0.0
+        bounds_soft_bound = 1.0
         value_loss_coef = 1.0
         # tuned: rsl-rl's default True clips each value update to +-clip_param (0.2) in absolute units, against
         # values of order 300 here; with it off 9 of 10 seeds over the four configs grasp in >= 90 % of episodes,

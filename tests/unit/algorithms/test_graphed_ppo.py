@@ -17,7 +17,7 @@ from rsl_rl.storage import RolloutStorage
 from tensordict import TensorDict
 
 from grasp_gym.algorithms.act_graph import sample
-from grasp_gym.algorithms.graphed_ppo import GraphedPPO
+from grasp_gym.algorithms.graphed_ppo import GraphedPPO, bound_loss
 from grasp_gym.modules.spiking import SpikingModel
 
 
@@ -213,3 +213,38 @@ def test_the_recordable_sample_draws_what_rsl_rl_s_sample_draws():
             draws.append(draw(distribution))
         assert torch.equal(draws[0], draws[1]) and draws[1].shape == (NUM_ENVS, NUM_ACTIONS)
         assert not torch.equal(sample(distribution), sample(distribution))  # each draw is new noise
+
+
+def test_bound_loss_by_hand():
+    mean = torch.tensor([[0.5, 1.2, -1.5], [1.0, -0.9, 3.0]])
+    # beyond 1.0: 0.2 and 0.5 in the first row, 2.0 in the second: (0.04 + 0.25 + 4.0) / 2 rows
+    assert bound_loss(mean, 1.0).item() == pytest.approx(2.145)
+    assert bound_loss(mean, 3.0).item() == 0.0
+
+
+def _gripper_mean_after_update(**alg_cfg) -> float:
+    """The ANN actor's gripper mean, pushed to +3 (far past the clip at 1) before one update, after it."""
+    _, graphed = ppo_pair("ann", num_learning_epochs=2, num_mini_batches=2, **alg_cfg)
+    with torch.no_grad():
+        graphed.actor.mlp[-1].bias[NUM_ACTIONS - 1] += 3.0
+    torch.manual_seed(7)
+    graphed.update()
+    obs = rollout_obs(torch.Generator().manual_seed(1))
+    with torch.no_grad():
+        graphed.actor.distribution.update(graphed.actor.mlp(graphed.actor.get_latent(obs)))
+        return graphed.actor.output_distribution_params[0][:, NUM_ACTIONS - 1].mean().item()
+
+
+def test_the_bound_loss_pulls_a_mean_past_the_clip_back():
+    plain = _gripper_mean_after_update()
+    bounded = _gripper_mean_after_update(bounds_loss_coef=1.0)
+    # Adam's first steps move each parameter by about its learning rate (1e-3) per mini-batch step, in the sign of
+    # its gradient: the bound loss's gradient on the gripper's bias is 2 (mean - 1) ~ 4, far above the surrogate's
+    assert bounded < plain - 1e-3
+
+
+def test_the_bound_loss_is_refused_where_rsl_rl_s_update_would_run():
+    with pytest.raises(ValueError, match="bounds_loss_coef is part of GraphedPPO's own step"):
+        ppo_pair(normalize_advantage_per_mini_batch=True, bounds_loss_coef=0.1)
+    with pytest.raises(ValueError, match="bounds_loss_coef must be >= 0"):
+        ppo_pair(bounds_loss_coef=-1.0)

@@ -2,6 +2,7 @@
 
 import inspect
 
+import pytest
 from rsl_rl.algorithms import PPO
 from rsl_rl.models import MLPModel
 from rsl_rl.modules.distribution import GaussianDistribution
@@ -30,6 +31,9 @@ def test_runner_dict_matches_rsl_rl():
     plain_alg = train_cfg_to_runner_dict(plain)["algorithm"]
     assert "cuda_graph" not in plain_alg and "cuda_graph_act" not in plain_alg
     assert set(plain_alg) - {"class_name"} <= set(inspect.signature(PPO.__init__).parameters)
+    plain.algorithm.bounds_loss_coef = 0.1  # a loss rsl-rl's PPO does not compute is refused, not dropped
+    with pytest.raises(ValueError, match="bounds_loss_coef is GraphedPPO's; PPO has none"):
+        train_cfg_to_runner_dict(plain)
     mlp_params = set(inspect.signature(MLPModel.__init__).parameters)
     for model in ("actor", "critic"):
         assert d[model]["class_name"] == "MLPModel"
