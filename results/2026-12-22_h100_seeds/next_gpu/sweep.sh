@@ -3,11 +3,15 @@
 # The call that installs also pays the cold compile (115 s at start-up on the H100 on 2026-12-22, against 21-33 s
 # warm), so it runs the short question; five runs of 300 iterations took 503-517 s warm and would not fit a 600 s
 # call cold. Run on 2026-12-22 (fifth session): novn, seeds_a, seeds_b (results/2026-12-22_h100_sweep10/).
-# Next, the pre-grasp starts of results/2026-12-22_cpu_pre_grasp/ (seed 6 failed at today's defaults):
-#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pg6 franka_grasp_snn 150 6 -- --set init_state.pre_grasp.share=0.25   (carry .gpu/part2; ~250 s)
-#   bash .../sweep.sh pg_a franka_grasp_snn 300 1 2 3 4 5 -- --set init_state.pre_grasp.share=0.25   (~520 s)
-#   bash .../sweep.sh pg_b franka_grasp_snn 300 6 7 8 9 10 -- --set init_state.pre_grasp.share=0.25  (~520 s; then on the CPU
-#     experiment.py sweep-report --speedruns pg_a/speedrun/*.json pg_b/speedrun/*.json --out results/<date>_<card>_pre_grasp)
+# Run on 2026-12-22 (sixth session): pg6, pg_a, pg_b, pg6_300, r150pg + r150 (results/2026-12-22_h100_pre_grasp/).
+# Next, pre-grasp starts with the bound loss on action means past the clip (train.algorithm.bounds_loss_coef, first
+# run on the GPU: the install call shows whether its graphed step records), then the g* ramp if budget is left
+# (results/2026-12-22_cpu_opening_target/). One run alone takes ~145 s warm (63 s of training), five at once ~485 s:
+#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh b6 franka_grasp_snn 300 6 -- --set init_state.pre_grasp.share=0.25 --set train.algorithm.bounds_loss_coef=1.0   (carry .gpu/part2; ~330 s cold)
+#   bash .../sweep.sh b_a franka_grasp_snn 300 1 2 3 4 5 -- (the same two --set)   (~485 s)
+#   bash .../sweep.sh b_b franka_grasp_snn 300 6 7 8 9 10 -- (the same two --set)  (~485 s; then on the CPU
+#     experiment.py sweep-report --speedruns b_a/speedrun/*.json b_b/speedrun/*.json --out results/<date>_<card>_bound_loss)
+#   bash .../sweep.sh ramp6 franka_grasp_snn 300 6 -- --set init_state.pre_grasp.share=0.25 --set rewards.grip_geom.open_ramp=0.02   (~145 s)
 # and after them, as budget allows: vanilla franka_grasp_snn_vanilla 300 1 2 3 (the 2x2 row the VN default owes),
 # ann franka_grasp_ann 300 1..10, the DR and LCC tasks' five, pick franka_pick_snn 300 1 2 3 -- --metric pick.
 # Every run's checkpoint comes back in NAME.tgz (speedrun/*.pt), for play.py --geometry on the CPU.
