@@ -176,8 +176,8 @@ class FrankaGrasp(FrankaBase):
         )
 
     def target_opening(self, open_width: float, close_radius: float, open_ramp: float = 0.0) -> torch.Tensor:
-        """g* per env (m): the world's cube width once the pads' midpoint is within close_radius of the cube centre
-        in xy and in height, open_width from close_radius + open_ramp out, linear in between (0: a step).
+        """g* per env (m): the world's cube width once d_align and |z_mid - z_cube| are both within close_radius,
+        open_width once the larger of them is close_radius + open_ramp or more, linear in between (0: a step).
 
         The step leaves a ridge at close_radius: a policy that steps in with open fingers loses most of the opening
         reward at once, and one that learned to stay outside never meets a grasp (docs/diagnostics.md)."""
