@@ -146,6 +146,13 @@ def write_sweep(results: list, out_dir: str, commit: str | None, force: bool, co
     return document
 
 
+def _verdict(warning) -> str:
+    """The early warning's sentence for a table cell (the logger's message; a verdict without one as JSON)."""
+    if warning is None:
+        return "—"
+    return warning.get("message") or json.dumps(warning)
+
+
 def markdown_table(document: dict) -> str:
     """One row per seed (final success with its Wilson interval, seconds of training to each threshold, the early
     warning), then the aggregate line."""
@@ -160,7 +167,7 @@ def markdown_table(document: dict) -> str:
     for run in document["runs"]:
         lo, hi = run["wilson_95"]
         times = " / ".join(seconds(run["time_to"][key]) for key in THRESHOLDS)
-        warning = "—" if run["warning"] is None else json.dumps(run["warning"])
+        warning = _verdict(run["warning"])
         lines.append(
             f"| {run['seed']} | {100 * run['final_success']:.1f} % | {100 * lo:.1f}–{100 * hi:.1f} % "
             f"| {run['iterations']} | {times} | {warning} |"

@@ -40,6 +40,11 @@ def test_the_early_warning_is_copied_and_successes_fall_back_to_the_rate(tmp_pat
     (loaded,) = _loaded(tmp_path, result)
     run = run_summary(loaded)
     assert run["warning"] == verdict and run["wilson_95"] == pytest.approx(list(wilson_interval(2, 8)))
+    table = markdown_table(seeds_document([loaded], commit="abc123"))
+    assert '| 25.0 % | 7.1–59.1 % | 100 | — / — / — | {"dead_start": true, "iteration": 99, "why": "actor silent"} |' in table
+    loaded["early_warning"]["message"] = "dead start: by iteration 100 at most 0.0 % of training episodes grasped"
+    table = markdown_table(seeds_document([loaded], commit="abc123"))
+    assert "| — / — / — | dead start: by iteration 100 at most 0.0 % of training episodes grasped |" in table
 
 
 def test_the_document_sorts_seeds_and_aggregates_them(tmp_path):
