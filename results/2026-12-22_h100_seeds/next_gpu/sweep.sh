@@ -19,7 +19,8 @@
 # training ends in time to write its result.
 T0=$(date +%s)
 # NAME TASK ITERATIONS SEEDS... [-- experiment.py flags]: the seeds at once with experiment.py sweep, -> $OUT/NAME.tgz
-[ "${INSTALL:-0}" = 1 ] && { bash .gpu/part2/take || exit 1; }
+# the install call carries the last part that prepare packed (the one that installs); the earlier parts came before
+[ "${INSTALL:-0}" = 1 ] && { bash "$(ls -d .gpu/part* | sort -V | tail -1)/take" || exit 1; }
 . results/2026-12-22_cpu_critic_scale/gpu_plan/env.sh
 [ -f /tmp/gpu-site/.complete ] || { echo "a fresh machine: run part 1, then this with INSTALL=1"; exit 3; }
 name=$1 task=$2 its=$3; shift 3
