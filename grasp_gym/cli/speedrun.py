@@ -48,8 +48,11 @@ def speedrun(args, start: float) -> dict:
     weights = "" if args.weights_seed is None else f"_weights{args.weights_seed}"
     name = f"{datetime.date.today().isoformat()}_{card_slug(card)}_{args.task}_seed{train_cfg.seed}{weights}.json"
     path = os.path.join(out_dir, name)
-    # the policy stays under the log root even when --out is a tracked folder (benchmarks/): no .pt is published
-    checkpoint = os.path.join(log_root(), "speedrun", os.path.basename(path)[: -len(".json")] + ".pt")
+    # the policy stays under the log root even when --out is a tracked folder (benchmarks/): no .pt is published.
+    # Its name is the run's own (time and process), so a run of the same day, task and seed with another --out, or
+    # several at once, never replaces another run's policy
+    stamp = f"{datetime.datetime.now():%H%M%S}_pid{os.getpid()}"
+    checkpoint = os.path.join(log_root(), "speedrun", f"{os.path.basename(path)[: -len('.json')]}_{stamp}.pt")
     refuse_existing([path], args.force)
     metric = f"{args.metric}_rate"
     eval_cfg = evaluation_config(args)

@@ -1,5 +1,6 @@
 """scripts/speedrun.py at toy size on the CPU: the start-up phases, evaluation points on the fixed episodes, the
-result JSON and its table; a second run of the same day, card, task and seed is refused."""
+result JSON and its table; a second run of the same day, card, task and seed is refused, one into another folder
+keeps the first run's policy."""
 
 import json
 import os
@@ -63,3 +64,14 @@ def test_speedrun_writes_phases_points_and_time_to_thresholds(tmp_path):
     resumed = run_script("speedrun.py", *args, "--force", "--checkpoint_path", result["checkpoint"], log_dir=tmp_path)
     assert resumed.returncode == 2 and "--checkpoint_path belong to train.py" in resumed.stderr
     assert os.path.isfile(result["checkpoint"])  # refused before anything was replaced
+    # the same day, task and seed into another folder: its own policy file, the first one's left as it was
+    with open(result["checkpoint"], "rb") as f:
+        first_policy = f.read()
+    other = run_script("speedrun.py", *args, "--out", str(tmp_path / "other"), log_dir=tmp_path)
+    assert other.returncode == 0, other.stderr[-3000:]
+    with open(tmp_path / "other" / name) as f:
+        second = json.load(f)
+    assert os.path.basename(second["checkpoint"]).startswith(name[: -len(".json")] + "_")
+    assert second["checkpoint"] != result["checkpoint"] and os.path.isfile(second["checkpoint"])
+    with open(result["checkpoint"], "rb") as f:
+        assert f.read() == first_policy
