@@ -1,19 +1,22 @@
 # The GPU session's calls, each started the moment the last returns (the machine stays warm 30 s), after
-# `../shared/gpu/prepare` has packed .gpu/part1 and .gpu/part2 and `bash .gpu/part1/take` (carry .gpu/part1) ran.
-# The call that installs also pays the cold compile (115 s at start-up on the H100 on 2026-12-22, against 21-33 s
-# warm), so it runs the short question; five runs of 300 iterations took 503-517 s warm and would not fit a 600 s
-# call cold. Run on 2026-12-22 (fifth session): novn, seeds_a, seeds_b (results/2026-12-22_h100_sweep10/).
+# `../shared/gpu/prepare` has packed .gpu/part1..N and `bash .gpu/partK/take` (carry .gpu/partK) ran for every part
+# but the last; the call with INSTALL=1 carries the last part and installs. It also pays the cold compile (115 s at
+# start-up on the H100, against 21-33 s warm), so it runs at most three runs of 300 iterations (two took 330 s).
+# Warm: one run alone ~145 s (63 s of training), five at once ~485 s, six 521 s (LIMIT_S=585), three ~220 s.
+# Run on 2026-12-22 (fifth session): novn, seeds_a, seeds_b (results/2026-12-22_h100_sweep10/).
 # Run on 2026-12-22 (sixth session): pg6, pg_a, pg_b, pg6_300, r150pg + r150 (results/2026-12-22_h100_pre_grasp/).
-# Next, pre-grasp starts with the bound loss on action means past the clip (train.algorithm.bounds_loss_coef, first
-# run on the GPU: the install call shows whether its graphed step records), then the g* ramp if budget is left
-# (results/2026-12-22_cpu_opening_target/). One run alone takes ~145 s warm (63 s of training), five at once ~485 s:
-#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh b6 franka_grasp_snn 300 6 -- --set init_state.pre_grasp.share=0.25 --set train.algorithm.bounds_loss_coef=1.0   (carry .gpu/part2; ~330 s cold)
-#   bash .../sweep.sh b_a franka_grasp_snn 300 1 2 3 4 5 -- (the same two --set)   (~485 s)
-#   bash .../sweep.sh b_b franka_grasp_snn 300 6 7 8 9 10 -- (the same two --set)  (~485 s; then on the CPU
-#     experiment.py sweep-report --speedruns b_a/speedrun/*.json b_b/speedrun/*.json --out results/<date>_<card>_bound_loss)
-#   bash .../sweep.sh ramp6 franka_grasp_snn 300 6 -- --set init_state.pre_grasp.share=0.25 --set rewards.grip_geom.open_ramp=0.02   (~145 s)
-# and after them, as budget allows: vanilla franka_grasp_snn_vanilla 300 1 2 3 (the 2x2 row the VN default owes),
-# ann franka_grasp_ann 300 1..10, the DR and LCC tasks' five, pick franka_pick_snn 300 1 2 3 -- --metric pick.
+# Run on 2026-12-22 (seventh session): b64, ramp6 + rb6 + half6, ramp_a, ramp_b (results/2026-12-22_h100_open_ramp/).
+# Next: the recipe of that page, R="--set init_state.pre_grasp.share=0.25 --set rewards.grip_geom.open_ramp=0.02",
+# on the 2x2's other cells, so that it can become the default (issue 50): the ANN baseline on seeds 1-10, then
+# the vanilla SNN and ANN on seeds 1-3 (~1750 s of the session's 1800):
+#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh ann_a franka_grasp_ann 300 1 2 3 -- $R   (~400 s cold)
+#   LIMIT_S=585 bash .../sweep.sh ann_b franka_grasp_ann 300 4 5 6 7 8 9 -- $R                     (~521 s)
+#   export LIMIT_S=585; bash .../sweep.sh ann_c franka_grasp_ann 300 10 -- $R &
+#     bash .../sweep.sh snnv franka_grasp_snn_vanilla 300 1 2 3 -- $R & bash .../sweep.sh annv franka_grasp_ann_vanilla 300 1 2 -- $R; wait   (~540 s)
+# then on the CPU: experiment.py sweep-report --speedruns ann_a/speedrun/*.json ann_b/... ann_c/... --out results/<date>_<card>_recipe_ann
+# If the ANN holds (>= 9 of 10 >= 90 %), the two settings become FrankaGraspCfg's defaults (the digests re-recorded,
+# a decisions.md row), and the session after runs the DR and LCC tasks' five seeds and pick (franka_pick_snn 300 1 2 3
+# -- --metric pick) at the new defaults.
 # Every run's checkpoint comes back in NAME.tgz (speedrun/*.pt), for play.py --geometry on the CPU.
 # LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s, and each run's
 # training ends in time to write its result.
