@@ -41,7 +41,8 @@ def test_the_early_warning_is_copied_and_successes_fall_back_to_the_rate(tmp_pat
     run = run_summary(loaded)
     assert run["warning"] == verdict and run["wilson_95"] == pytest.approx(list(wilson_interval(2, 8)))
     table = markdown_table(seeds_document([loaded], commit="abc123"))
-    assert '| 25.0 % | 7.1–59.1 % | 100 | — / — / — | {"dead_start": true, "iteration": 99, "why": "actor silent"} |' in table
+    as_json = '{"dead_start": true, "iteration": 99, "why": "actor silent"}'  # a verdict without a message
+    assert f"| 25.0 % | 7.1–59.1 % | 100 | — / — / — | {as_json} |" in table
     loaded["early_warning"]["message"] = "dead start: by iteration 100 at most 0.0 % of training episodes grasped"
     table = markdown_table(seeds_document([loaded], commit="abc123"))
     assert "| — / — / — | dead start: by iteration 100 at most 0.0 % of training episodes grasped |" in table
