@@ -24,22 +24,14 @@ from __future__ import annotations
 from itertools import chain
 
 import torch
-import torch.nn as nn
 from rsl_rl.algorithms import PPO
 from rsl_rl.modules import EmpiricalNormalization
 from tensordict import TensorDict
 
 from grasp_gym.algorithms.act_graph import ActGraph, record_graph
 from grasp_gym.algorithms.diagnostics import rollout_diagnostics, update_diagnostics
+from grasp_gym.algorithms.mini_batch_step import mini_batch_step
 from grasp_gym.algorithms.update_buffers import flat_sources, run_undone, zeroed_buffers
-
-# Bounds and factors of rsl-rl's adaptive schedule (rsl_rl/algorithms/ppo.py, rsl-rl-lib 5.5)
-_LR_MIN, _LR_MAX, _LR_FACTOR = 1e-5, 1e-2, 1.5
-
-
-def bound_loss(mean: torch.Tensor, soft_bound: float) -> torch.Tensor:
-    """Mean over the batch of sum over actions of (|mean| - soft_bound)^2 where |mean| exceeds soft_bound."""
-    return torch.relu(mean.abs() - soft_bound).square().sum(dim=-1).mean()
 
 
 class GraphedPPO(PPO):
@@ -256,46 +248,8 @@ class GraphedPPO(PPO):
         self._graph.replay()
 
     def _mini_batch_step(self) -> None:
-        """rsl-rl's per-mini-batch arithmetic (ppo.py, feed-forward path) with no host read."""
-        b = self._static
-        obs = TensorDict(
-            {key[4:]: v for key, v in b.items() if key.startswith("obs/")},
-            batch_size=[b["actions"].shape[0]],
-            device=self.device,
-        )
-        old_dist = tuple(b[f"old_dist/{k}"] for k in range(sum(key.startswith("old_dist/") for key in b)))
-        # the distribution is refreshed without drawing a sample (rsl-rl draws one and discards it)
-        self.actor.distribution.update(self.actor.mlp(self.actor.get_latent(obs)))
-        log_prob = self.actor.get_output_log_prob(b["actions"])
-        values = self.critic(obs)
-        entropy = self.actor.output_entropy
-        if self.desired_kl is not None and self.schedule == "adaptive":
-            with torch.no_grad():
-                kl_mean = self.actor.get_kl_divergence(old_dist, self.actor.output_distribution_params).mean()
-                lr = self.lr_tensor
-                lowered = torch.clamp(lr / _LR_FACTOR, min=_LR_MIN)
-                raised = torch.clamp(lr * _LR_FACTOR, max=_LR_MAX)
-                grow = (kl_mean < self.desired_kl / 2.0) & (kl_mean > 0.0)
-                lr.copy_(torch.where(kl_mean > self.desired_kl * 2.0, lowered, torch.where(grow, raised, lr)))
-        advantages = torch.squeeze(b["advantages"])
-        ratio = torch.exp(log_prob - torch.squeeze(b["old_log_prob"]))
-        clipped_ratio = torch.clamp(ratio, 1.0 - self.clip_param, 1.0 + self.clip_param)
-        surrogate_loss = torch.max(-advantages * ratio, -advantages * clipped_ratio).mean()
-        if self.use_clipped_value_loss:
-            clipped = b["values"] + (values - b["values"]).clamp(-self.clip_param, self.clip_param)
-            value_loss = torch.max((values - b["returns"]).pow(2), (clipped - b["returns"]).pow(2)).mean()
-        else:
-            value_loss = (b["returns"] - values).pow(2).mean()
-        loss = surrogate_loss + self.value_loss_coef * value_loss - self.entropy_coef * entropy.mean()
-        if self.bounds_loss_coef:
-            mean = self.actor.output_distribution_params[0]
-            loss = loss + self.bounds_loss_coef * bound_loss(mean, self.bounds_soft_bound)
-        loss.backward()
-        nn.utils.clip_grad_norm_(self.actor.parameters(), self.max_grad_norm)
-        nn.utils.clip_grad_norm_(self.critic.parameters(), self.max_grad_norm)
-        self.optimizer.step()
-        with torch.no_grad():
-            self.loss_sums += torch.stack([value_loss, surrogate_loss, entropy.mean()]).detach()
+        """rsl-rl's per-mini-batch arithmetic from the static buffers, with no host read (mini_batch_step.py)."""
+        mini_batch_step(self, self._static)
 
     # ------------------------------------------------------------------ CUDA graph
     def _record_graph(self) -> None:

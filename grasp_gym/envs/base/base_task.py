@@ -12,6 +12,7 @@ from grasp_gym import GRASP_GYM_ROOT_DIR
 from grasp_gym.curriculum import Curriculum
 from grasp_gym.envs.base import live_view, step_recording
 from grasp_gym.envs.base.domain_rand import DomainRandomizer, per_world_fields
+from grasp_gym.envs.base.episode_resets import EpisodeResets
 from grasp_gym.envs.base.episode_stats import EpisodeStats
 from grasp_gym.envs.base.observations import ObservationBuilder
 from grasp_gym.envs.base.reward_terms import bind_reward_terms
@@ -19,8 +20,8 @@ from grasp_gym.envs.base.task_hooks import TaskHooks
 from grasp_gym.sim import WarpSim, load_mj_model
 
 
-class BaseTask(TaskHooks, VecEnv):
-    """Buffers, decimated stepping, masked resets, reward discovery by name and observation groups.
+class BaseTask(TaskHooks, EpisodeResets, VecEnv):
+    """Buffers, decimated stepping, masked resets (EpisodeResets), reward discovery by name and observation groups.
 
     step/reset run under torch.inference_mode (as rsl-rl's rollout does), so buffers they create can be
     updated in place by any later call, inside or outside a training loop.
@@ -159,17 +160,6 @@ class BaseTask(TaskHooks, VecEnv):
         # acted on until process_env_step: hand out a copy
         return self.obs_buf.clone() if self._step_graph is not None else self.obs_buf
 
-    @torch.inference_mode()
-    def reset(self) -> TensorDict:
-        """Reset every world and return the observations."""
-        everyone = torch.ones(self.num_envs, dtype=torch.bool, device=self.device)
-        self.reset_envs(everyone)
-        self.episode_stats.discard(everyone)
-        self._compute_derived()
-        self.obs_buf = self.compute_observations()
-        self.extras = dict(self.step_extras)
-        return self.obs_buf
-
     # ------------------------------------------------------------------ step skeleton
     def _host_pre_step(self) -> None:
         """Python-side counters of a step (before the device part, which reads the curriculum's stage row)."""
@@ -238,15 +228,6 @@ class BaseTask(TaskHooks, VecEnv):
             self._device_step()
         return step_recording.unexpected_rebinds(self, step_recording.rebound_since(self, snap))
 
-    def check_termination(self) -> None:
-        """Time-outs, task terminations and non-finite worlds set reset_buf (env.bootstrap_terminations: the
-        terminations count as time-outs too)."""
-        terminated = self._termination()
-        self.time_out_buf = self.episode_length_buf >= self.max_episode_length
-        if self.cfg.env.bootstrap_terminations:
-            self.time_out_buf = self.time_out_buf | terminated
-        self.reset_buf = self.time_out_buf | terminated | self.nonfinite_buf
-
     def compute_reward(self) -> None:
         """Sum of _reward_<name>() x scale x curriculum weight; per-term episode sums are kept."""
         self.rew_buf.zero_()
@@ -264,38 +245,6 @@ class BaseTask(TaskHooks, VecEnv):
     def compute_observations(self) -> TensorDict:
         """Observation groups from the task's named terms (scales, noise, min-max, clipping from the config)."""
         return self.obs_builder.build(self._observation_terms(), self.num_envs)
-
-    @torch.inference_mode()
-    def reset_idx(self, env_ids: torch.Tensor) -> None:
-        """Reset the listed envs (legged_gym signature); the step path itself uses masks."""
-        mask = torch.zeros(self.num_envs, dtype=torch.bool, device=self.device)
-        mask[env_ids] = True
-        self.reset_envs(mask)
-        self.episode_stats.discard(mask)
-
-    @torch.inference_mode()
-    def reset_envs(self, mask: torch.Tensor) -> None:
-        """Masked reset: sample new states (and physical parameters) for the envs in mask, write them into the
-        simulation."""
-        if self.domain_rand is not None:
-            if self.domain_rand.ramping:  # before the outcome is cleared: the finished episodes move the ramp
-                self.domain_rand.advance_ramp(mask & ~self.episode_stats.assisted, self._episode_outcome())
-            self.domain_rand.resample(mask)  # first: the reset state may depend on them (the cube's rest height)
-        if self.final_qpos is not None:  # the ending episodes' last state, for a video's last frame (record_video)
-            torch.where(mask.unsqueeze(1), self.sim.qpos, self.final_qpos, out=self.final_qpos)
-        qpos, qvel, ctrl = self._sample_reset_state(mask)
-        self.sim.reset_worlds(mask, qpos, qvel, ctrl)
-        self.episode_length_buf.masked_fill_(mask, 0)
-        if self.curriculum is not None:
-            self.curriculum.reset(mask)
-        for name, value in self._episode_outcome().items():
-            self.step_extras["final"][name].copy_(value)
-        self._on_reset(mask)
-
-    def _nonfinite_worlds(self) -> torch.Tensor:
-        """Per-world bool: the state went NaN/inf (reset alone, counted in the log)."""
-        q, v = self.sim.qpos, self.sim.qvel
-        return ~(torch.isfinite(q).all(dim=1) & torch.isfinite(v).all(dim=1))
 
     def _check_contact_capacity(self) -> None:
         """Raise a clear error if any world has dropped contacts so far (one host sync per interval)."""

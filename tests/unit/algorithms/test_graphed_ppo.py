@@ -17,7 +17,8 @@ from rsl_rl.storage import RolloutStorage
 from tensordict import TensorDict
 
 from grasp_gym.algorithms.act_graph import sample
-from grasp_gym.algorithms.graphed_ppo import GraphedPPO, bound_loss
+from grasp_gym.algorithms.graphed_ppo import GraphedPPO
+from grasp_gym.algorithms.mini_batch_step import bound_loss
 from grasp_gym.modules.spiking import SpikingModel
 
 
