@@ -13,6 +13,8 @@
 #   LIMIT_S=585 bash .../sweep.sh ann_b franka_grasp_ann 300 4 5 6 7 8 9 -- $R                     (~521 s)
 #   export LIMIT_S=585; bash .../sweep.sh ann_c franka_grasp_ann 300 10 -- $R &
 #     bash .../sweep.sh snnv franka_grasp_snn_vanilla 300 1 2 3 -- $R & bash .../sweep.sh annv franka_grasp_ann_vanilla 300 1 2 -- $R; wait   (~540 s)
+# (Background sweeps: end the call with `wait`. A `while pgrep -f experiment.py` loop matches its own command line
+# and ran the seventh session's seed-6 call to the 600 s limit, some 150 s of device time for nothing.)
 # then on the CPU: experiment.py sweep-report --speedruns ann_a/speedrun/*.json ann_b/... ann_c/... --out results/<date>_<card>_recipe_ann
 # If the ANN holds (>= 9 of 10 >= 90 %), the two settings become FrankaGraspCfg's defaults (the digests re-recorded,
 # a decisions.md row), and the session after runs the DR and LCC tasks' five seeds and pick (franka_pick_snn 300 1 2 3
