@@ -30,7 +30,8 @@ def dead_start_verdict(history: list[dict]) -> dict | None:
     dead = best < MIN_GRASP_RATE
     message = (
         f"dead start: by iteration {it} at most {100 * best:.1f} % of training episodes grasped (below "
-        f"{100 * MIN_GRASP_RATE:.0f} %); runs of 8192 worlds that learn stand near 20 % or more here (docs/diagnostics.md)"
+        f"{100 * MIN_GRASP_RATE:.0f} %); runs of 8192 worlds that learn stand near 20 % or more here "
+        "(docs/diagnostics.md)"
         if dead
         else f"no dead start: {100 * best:.1f} % of training episodes grasped by iteration {it}"
     )
