@@ -183,10 +183,9 @@ class FrankaGrasp(FrankaBase):
         reward at once, and one that learned to stay outside never meets a grasp (docs/diagnostics.md)."""
         g = self.geo
         width = (2.0 * self.world_cube_half()).expand_as(g.opening)
-        if open_ramp <= 0.0:
-            positioned = (g.d_align < close_radius) & (torch.abs(g.z_mid - g.z_cube) < close_radius)
-            return torch.where(positioned, width, torch.full_like(g.opening, open_width))
         reach = torch.maximum(g.d_align, torch.abs(g.z_mid - g.z_cube))  # the positioning box's size
+        if open_ramp <= 0.0:
+            return torch.where(reach < close_radius, width, torch.full_like(g.opening, open_width))
         share_open = torch.clamp((reach - close_radius) / open_ramp, 0.0, 1.0)
         return width + share_open * (open_width - width)
 
