@@ -13,13 +13,17 @@ from grasp_gym import GRASP_GYM_ROOT_DIR
 
 
 def make_cpu_env(num_envs=8, task="franka_grasp_snn", **overrides):
-    """Build a registered task on the CPU with num_envs worlds; overrides are 'section.field' -> value."""
+    """Build a registered task on the CPU with num_envs worlds; overrides are 'section.field' -> value. Every reset
+    is the task's own start unless overrides ask for pre-grasp starts (a training default the tests of the task's
+    physics and evaluation must not meet at random: test_pre_grasp.py tests them)."""
     import grasp_gym.envs  # noqa: F401  (registers the tasks)
     from grasp_gym.config import apply_overrides
     from grasp_gym.registry import task_registry
 
     env_cfg, _ = task_registry.get_cfgs(task)
     env_cfg.env.num_envs = num_envs
+    if hasattr(env_cfg.init_state, "pre_grasp"):
+        env_cfg.init_state.pre_grasp.share = 0.0
     apply_overrides(env_cfg, None, [f"{k}={v!r}" for k, v in overrides.items()])
     return task_registry.make_env(task, env_cfg, "cpu")
 

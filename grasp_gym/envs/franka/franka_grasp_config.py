@@ -26,10 +26,11 @@ class FrankaGraspCfg(FrankaBaseCfg):
     class init_state(FrankaBaseCfg.init_state):
         cube_region = {"x": [0.40, 0.65], "y": [-0.20, 0.20], "yaw": [-math.pi / 4, math.pi / 4]}
 
-        # a training aid, off here: this share of training episodes starts with the open fingers around the cube
-        # at one of the grid's points (envs/franka/pre_grasp.py); evaluations never do (config/play_variant.py)
+        # a training aid: this share of training episodes starts with the open fingers around the cube at one of
+        # the grid's points (envs/franka/pre_grasp.py); evaluations never do (config/play_variant.py). With it (and
+        # open_ramp) 10 of 10 seeds grasp, without it seed 6 never does (docs/decisions.md)
         class pre_grasp:
-            share = 0.0
+            share = 0.25
             grid_x = [0.45, 0.525, 0.60]  # m: the grip site's positions, inside cube_region
             grid_y = [-0.15, 0.0, 0.15]
             offset = 0.005  # m: the cube's uniform offset from the grip site in x and in y
@@ -80,7 +81,7 @@ class FrankaGraspCfg(FrankaBaseCfg):
             opening_sharpness = 50.0  # xi3, 1/m
             open_width = 0.08  # m, the target opening g* while approaching (fully open)
             close_radius = 0.02  # m: with the pads' midpoint this close to the cube (xy and height), g* = cube width
-            open_ramp = 0.0  # m beyond close_radius over which g* opens linearly to open_width (0: a step)
+            open_ramp = 0.02  # m beyond close_radius over which g* opens linearly to open_width (0: a step)
 
         class task:  # r_task = gamma x 1_grasped x varsigma
             scale = 1.0
