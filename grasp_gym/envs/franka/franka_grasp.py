@@ -56,7 +56,8 @@ class FrankaGrasp(FrankaBase):
     def _compute_derived(self, after_reset: bool = False) -> None:
         super()._compute_derived(after_reset)  # the grip site's pose and velocity
         if after_reset and self.geo is not None:
-            # contacts do not change in a reset (the reset worlds start apart from the cube): reuse them
+            # no collision pass in a reset: the other worlds' contacts are reused, the reset worlds' are none until
+            # the next step (even a start that holds the cube)
             contacts = (self.geo.left_contact & ~self.reset_buf, self.geo.right_contact & ~self.reset_buf)
         else:
             pads = self.sim.contacts_with([self.left_pad, self.right_pad], self.cube_geom)
@@ -92,7 +93,8 @@ class FrankaGrasp(FrankaBase):
         yaw = region["yaw"][0] + u[:, 2] * (region["yaw"][1] - region["yaw"][0])
         qpos[:, c + 3 : c + 7] = quat_from_yaw(yaw)
         if self.pre_grasp is not None:
-            helped = self.pre_grasp.draw(qpos, ctrl, self.arm_qadr, self.arm_act, c, self.world_cube_rest_z())
+            arm, fingers = (self.arm_qadr, self.arm_act), (self.finger_qadr, self.finger_act)
+            helped = self.pre_grasp.draw(qpos, ctrl, arm, fingers, c, self.world_cube_rest_z(), self.world_cube_half())
             assisted = self.episode_stats.assisted
             torch.where(mask, helped, assisted, out=assisted)  # in place: a recorded step reads the buffer
         return qpos, qvel, ctrl

@@ -33,6 +33,7 @@ class FrankaGraspCfg(FrankaBaseCfg):
             share = 0.25
             grid_x = [0.45, 0.525, 0.60]  # m: the grip site's positions, inside cube_region
             grid_y = [-0.15, 0.0, 0.15]
+            grid_z = [0.0]  # m above the resting cube's centre; a start above the table holds it in closed fingers
             offset = 0.005  # m: the cube's uniform offset from the grip site in x and in y
             yaw_noise = 0.1  # rad: the cube's uniform yaw about square to the closing axis
 

@@ -1,10 +1,13 @@
-"""Pre-grasp starts: a share of training episodes begins with the open fingers around the cube.
+"""Pre-grasp starts: a share of training episodes begins with the open fingers around the cube, or with the cube
+held in the closed fingers above the table where the grid has heights (init_state.pre_grasp.grid_z).
 
 A training aid against the task's trap (a policy that earns the approach terms and never closes on the cube, so
 never sees the grasp's reward): from such a start, closing the fingers is the only thing left to do, and the value of
 being there reaches back to the approach. It is the "start near the goal" of reverse curriculum generation (Florensa
 et al., CoRL 2017). Evaluations never use it (config/play_variant.py), and the success metrics of training count the
-episodes of the task's own start alone (EpisodeStats.assisted).
+episodes of the task's own start alone (EpisodeStats.assisted). A start in the air does for the pick task what one on
+the table does for the grasp: the reward of carrying a held cube to its goal, found from there, reaches back to the
+lift that a grasping policy does not try.
 """
 
 from __future__ import annotations
@@ -63,33 +66,45 @@ def solve_arm_poses(mjm, start_qpos, joint_ids, site_id, targets, iterations=400
 
 
 class PreGraspStarts:
-    """The arm poses of the grid of init_state.pre_grasp (grip site at the cube's centre height, pointing as at
-    home), solved once, and the draw that puts a share of resets into one of them with the cube between the open
-    fingers, its faces square to the closing axis up to the yaw noise."""
+    """The arm poses of the grid of init_state.pre_grasp (grip site at the cube's centre height plus each of grid_z,
+    pointing as at home), solved once, and the draw that puts a share of resets into one of them: on the table with
+    the cube between the open fingers, its faces square to the closing axis up to the offset and the yaw noise; above
+    it with the cube centred and square between the closed fingers, which touch its faces and squeeze."""
 
     def __init__(self, cfg, mjm, home_qpos, arm_joint_ids, site_id, cube_centre_z: float, device) -> None:
         self.share = float(cfg.share)
         self.offset, self.yaw_noise = float(cfg.offset), float(cfg.yaw_noise)
-        grid = [(x, y, cube_centre_z) for x in cfg.grid_x for y in cfg.grid_y]
+        if min(cfg.grid_z) < 0:
+            raise ValueError(f"init_state.pre_grasp.grid_z: heights above the resting cube (>= 0), got {cfg.grid_z}")
+        grid = [(x, y, cube_centre_z + z) for z in cfg.grid_z for x in cfg.grid_x for y in cfg.grid_y]
         q, yaw = solve_arm_poses(mjm, home_qpos, arm_joint_ids, site_id, grid)
         self.arm_qpos = torch.as_tensor(q, dtype=torch.float, device=device)
         self.cube_xy = torch.as_tensor([g[:2] for g in grid], dtype=torch.float, device=device)
         self.cube_yaw = torch.as_tensor(yaw, dtype=torch.float, device=device)
+        self.site_z = torch.as_tensor([g[2] for g in grid], dtype=torch.float, device=device)
+        self.held = torch.as_tensor([g[2] > cube_centre_z for g in grid], device=device)
 
-    def draw(self, qpos, ctrl, arm_qadr, arm_act, cube_qadr: int, cube_rest_z) -> torch.Tensor:
+    def draw(self, qpos, ctrl, arm, fingers, cube_qadr: int, cube_rest_z, cube_half) -> torch.Tensor:
         """Overwrite qpos and ctrl (full batch, in place) with a pre-grasp start in a share of the worlds; returns
-        the (n,) bool of those worlds. The fingers stay as the arm's reset left them (open)."""
+        the (n,) bool of those worlds. arm and fingers are (qpos addresses, actuators) pairs; cube_rest_z and
+        cube_half are (n,), m. On the table the fingers stay as the arm's reset left them (open)."""
         n, dev = qpos.shape[0], qpos.device
         chosen = torch.rand(n, device=dev) < self.share
         k = torch.randint(len(self.cube_xy), (n,), device=dev)
         u = 2.0 * torch.rand(n, 3, device=dev) - 1.0
-        c = chosen.unsqueeze(1)
-        arm = self.arm_qpos[k]
-        qpos[:, arm_qadr] = torch.where(c, arm, qpos[:, arm_qadr])
-        ctrl[:, arm_act] = torch.where(c, arm, ctrl[:, arm_act])
+        held = chosen & self.held[k]
+        u = u * (~held).unsqueeze(1)  # a held cube sits centred and square: an offset would press it into a pad
+        c, (arm_qadr, arm_act), (finger_qadr, finger_act) = chosen.unsqueeze(1), arm, fingers
+        qpos[:, arm_qadr] = torch.where(c, self.arm_qpos[k], qpos[:, arm_qadr])
+        ctrl[:, arm_act] = torch.where(c, self.arm_qpos[k], ctrl[:, arm_act])
         xy = self.cube_xy[k] + self.offset * u[:, :2]
         qpos[:, cube_qadr : cube_qadr + 2] = torch.where(c, xy, qpos[:, cube_qadr : cube_qadr + 2])
-        qpos[:, cube_qadr + 2] = torch.where(chosen, cube_rest_z, qpos[:, cube_qadr + 2])
+        z = torch.where(held, self.site_z[k], cube_rest_z)  # held: the cube's centre at the grip site
+        qpos[:, cube_qadr + 2] = torch.where(chosen, z, qpos[:, cube_qadr + 2])
         quat = quat_from_yaw(self.cube_yaw[k] + self.yaw_noise * u[:, 2])
         qpos[:, cube_qadr + 3 : cube_qadr + 7] = torch.where(c, quat, qpos[:, cube_qadr + 3 : cube_qadr + 7])
+        # each finger joint is half the opening: the pads on the cube's faces, the actuators' target shut
+        h = held.unsqueeze(1)
+        qpos[:, finger_qadr] = torch.where(h, cube_half.unsqueeze(1), qpos[:, finger_qadr])
+        ctrl[:, finger_act] = torch.where(h, 0.0, ctrl[:, finger_act])
         return chosen

@@ -12,6 +12,7 @@ from grasp_gym.envs.base.episode_stats import EpisodeStats
 from grasp_gym.envs.franka.pre_grasp import solve_arm_poses
 
 OFFSET, YAW_NOISE = 0.005, 0.1  # the task's defaults (m, rad)
+HELD_Z = 0.10  # m: a start that holds the cube this far above its resting height
 
 
 @pytest.fixture(scope="module")
@@ -49,6 +50,34 @@ def test_closing_from_the_start_grasps_the_cube(helped_env):
     assert (grasped_at >= 0).all(), grasped_at
     assert env.geo.grasped.all()
     assert float((env.geo.z_cube - env.world_cube_rest_z()).abs().max()) < 2e-3
+
+
+@pytest.fixture(scope="module")
+def held_env():
+    """franka_grasp_snn with 4 CPU worlds, every episode a start 10 cm above the table."""
+    return make_cpu_env(4, **{"init_state.pre_grasp.share": 1.0, "init_state.pre_grasp.grid_z": [HELD_Z]})
+
+
+def test_a_start_above_the_table_holds_the_cube_in_the_closed_fingers(held_env):
+    env = held_env
+    env.reset()
+    g, rest = env.geo, env.world_cube_rest_z()
+    assert env.episode_stats.assisted.all()
+    assert torch.allclose(g.z_cube, rest + HELD_Z, atol=1e-4)  # the cube's centre at the grip site
+    assert float(g.d_align.max()) < 1e-4 and float(g.eps_xy.max()) < 1e-3  # centred, square to the pads
+    assert torch.allclose(g.opening, 2.0 * env.world_cube_half(), atol=1e-4)  # the pads on its faces
+    hold = torch.zeros(env.num_envs, 7)
+    hold[:, 6] = -1.0  # no arm motion, fingers shut
+    for _ in range(25):
+        env.step(hold)
+    # half a second later the fingers still hold it: in free fall it would have dropped 10 cm in 0.14 s
+    assert env.geo.grasped.all() and env.geo.lifted.all()
+    assert float((env.geo.z_cube - rest - HELD_Z).abs().max()) < 0.01
+
+
+def test_a_grid_below_the_resting_cube_is_refused_by_name():
+    with pytest.raises(ValueError, match=r"init_state\.pre_grasp\.grid_z: heights above the resting cube"):
+        make_cpu_env(1, **{"init_state.pre_grasp.share": 1.0, "init_state.pre_grasp.grid_z": [0.0, -0.01]})
 
 
 def test_the_evaluation_config_has_no_pre_grasp_starts():
