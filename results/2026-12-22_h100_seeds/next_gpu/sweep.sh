@@ -6,19 +6,16 @@
 # Run on 2026-12-22 (fifth session): novn, seeds_a, seeds_b (results/2026-12-22_h100_sweep10/).
 # Run on 2026-12-22 (sixth session): pg6, pg_a, pg_b, pg6_300, r150pg + r150 (results/2026-12-22_h100_pre_grasp/).
 # Run on 2026-12-22 (seventh session): b64, ramp6 + rb6 + half6, ramp_a, ramp_b (results/2026-12-22_h100_open_ramp/).
-# Next: the recipe of that page, R="--set init_state.pre_grasp.share=0.25 --set rewards.grip_geom.open_ramp=0.02",
-# on the 2x2's other cells, so that it can become the default (issue 50): the ANN baseline on seeds 1-10, then
-# the vanilla SNN and ANN on seeds 1-3 (~1750 s of the session's 1800):
-#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh ann_a franka_grasp_ann 300 1 2 3 -- $R   (~400 s cold)
-#   LIMIT_S=585 bash .../sweep.sh ann_b franka_grasp_ann 300 4 5 6 7 8 9 -- $R                     (~521 s)
-#   export LIMIT_S=585; bash .../sweep.sh ann_c franka_grasp_ann 300 10 -- $R &
-#     bash .../sweep.sh snnv franka_grasp_snn_vanilla 300 1 2 3 -- $R & bash .../sweep.sh annv franka_grasp_ann_vanilla 300 1 2 -- $R; wait   (~540 s)
-# (Background sweeps: end the call with `wait`. A `while pgrep -f experiment.py` loop matches its own command line
-# and ran the seventh session's seed-6 call to the 600 s limit, some 150 s of device time for nothing.)
-# then on the CPU: experiment.py sweep-report --speedruns ann_a/speedrun/*.json ann_b/... ann_c/... --out results/<date>_<card>_recipe_ann
-# If the ANN holds (>= 9 of 10 >= 90 %), the two settings become FrankaGraspCfg's defaults (the digests re-recorded,
-# a decisions.md row), and the session after runs the DR and LCC tasks' five seeds and pick (franka_pick_snn 300 1 2 3
-# -- --metric pick) at the new defaults.
+# Run on 2026-12-24 (eighth session): ann_a, ann_b, ann_c + snnv + annv, dr + pick (results/2026-12-24_h100_recipe/);
+# the recipe is the default since, so no --set is needed for it.
+# Next (issue 50's DR and LCC x 5, issue 28's held starts; ~1500 s of the session's 1800):
+#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh lcc_a franka_grasp_snn_lcc 300 1 2 3        (~400 s cold)
+#   export LIMIT_S=585; bash .../sweep.sh dr franka_grasp_snn_dr 300 1 4 5 &
+#     bash .../sweep.sh lcc_b franka_grasp_snn_lcc 300 4 5; wait                                              (~490 s)
+#   export LIMIT_S=585; bash .../sweep.sh held franka_pick_snn 300 1 2 3 -- --metric pick \
+#     --set "init_state.pre_grasp.grid_z=[0.0,0.08,0.16]" & bash .../sweep.sh annv3 franka_grasp_ann_vanilla 300 3; wait
+# then on the CPU: sweep-report per task, and scripts/robustness.py on the DR policies (issue 27's table; 128
+# episodes of each setting take ~6 min a policy on 2 cores).
 # Every run's checkpoint comes back in NAME.tgz (speedrun/*.pt), for play.py --geometry on the CPU.
 # LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s, and each run's
 # training ends in time to write its result.
