@@ -46,6 +46,19 @@ def _write_json(path: str, data: dict) -> None:
         raise type(err)(f"cannot write {path}: {err.strerror or err}") from None
 
 
+def play_configs(args) -> tuple:
+    """(env_cfg, train_cfg) that play evaluates with: the task's play variant, the command line on top, then the
+    evaluation settings again, as every evaluation has them (a policy is measured from the task's own start)."""
+    from grasp_gym.config.play_variant import evaluation_settings
+
+    env_cfg, train_cfg = configs_for(args, play=True)
+    pre_grasp = getattr(env_cfg.init_state, "pre_grasp", None)
+    if pre_grasp is not None and pre_grasp.share > 0:
+        print("[play] init_state.pre_grasp.share is a training aid: play evaluates from the task's own start")
+    evaluation_settings(env_cfg)
+    return env_cfg, train_cfg
+
+
 def evaluate_curve(env, runner, final_path: str, args, progress: bool) -> list:
     """Evaluate each model_<it>.pt of the run before final_path (args.episodes each), oldest first.
 
@@ -83,7 +96,7 @@ def play(args) -> dict | None:
     from grasp_gym.seeding import set_seed
 
     episodes_given, num_envs_given = args.episodes is not None, args.num_envs is not None
-    env_cfg, train_cfg = configs_for(args, play=True)  # the task's play variant, the command line on top
+    env_cfg, train_cfg = play_configs(args)
     path = checkpoint_to_load(args, train_cfg)
     stem = os.path.splitext(os.path.basename(path))[0] + (f"_{args.quantize}" if args.quantize else "")
     on_cpu = str(args.sim_device).startswith("cpu")

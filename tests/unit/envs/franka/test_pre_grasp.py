@@ -105,6 +105,17 @@ def test_a_speedrun_evaluates_from_the_tasks_own_start_whatever_set_gives_traini
     assert cfg.env.num_envs == 64 and cfg.sim.compile_env_step is False
 
 
+def test_play_evaluates_from_the_tasks_own_start_whatever_set_gives_training(capsys):
+    from grasp_gym.cli import parse_args
+    from grasp_gym.cli.play import play_configs
+
+    argv = ["--task", "franka_grasp_snn", "--sim_device", "cpu", "--set", "init_state.pre_grasp.share=0.5"]
+    args = parse_args(argv=argv)
+    env_cfg, _ = play_configs(args)
+    assert env_cfg.init_state.pre_grasp.share == 0.0
+    assert "play evaluates from the task's own start" in capsys.readouterr().out
+
+
 def test_success_metrics_count_the_episodes_of_the_tasks_own_start():
     stats = EpisodeStats(["prox", "Success/grasp"], 4, torch.device("cpu"), 1, ["Success/grasp"], True)
     stats.assisted.copy_(torch.tensor([True, False, False, True]))
