@@ -9,12 +9,13 @@
 # Run on 2026-12-24 (eighth session): ann_a, ann_b, ann_c + snnv + annv, dr + pick (results/2026-12-24_h100_recipe/);
 # the recipe is the default since, so no --set is needed for it.
 # Next (issue 50's DR and LCC x 5, issue 28's held starts; ~1500 s of the session's 1800):
-#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh lcc_a franka_grasp_snn_lcc 300 1 2 3        (~400 s cold)
+#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh lcc_a franka_grasp_snn_lcc 500 1 2 3        (~400 s cold)
 #   export LIMIT_S=585; bash .../sweep.sh dr franka_grasp_snn_dr 300 1 4 5 &
-#     bash .../sweep.sh lcc_b franka_grasp_snn_lcc 300 4 5; wait                                              (~490 s)
+#     bash .../sweep.sh lcc_b franka_grasp_snn_lcc 500 4 5; wait                                              (~490 s)
 #   export LIMIT_S=585; bash .../sweep.sh held franka_pick_snn 300 1 2 3 -- --metric pick \
 #     --set "init_state.pre_grasp.grid_z=[0.0,0.08,0.16]" & bash .../sweep.sh annv3 franka_grasp_ann_vanilla 300 3; wait
-# then on the CPU: sweep-report per task, and scripts/robustness.py on the DR policies (issue 27's table; 128
+# (LCC learned in 420-440 iterations before: 500 lets the time limit end its runs, which then say so in their
+# iterations.) Then on the CPU: sweep-report per task, and scripts/robustness.py on the DR policies (issue 27's table; 128
 # episodes of each setting take ~6 min a policy on 2 cores).
 # Every run's checkpoint comes back in NAME.tgz (speedrun/*.pt), for play.py --geometry on the CPU.
 # LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s, and each run's
