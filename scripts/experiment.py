@@ -45,6 +45,12 @@ SWEEP_FLAGS = [
     {"name": "--max_iterations", "type": int, "default": 300, "help": "every run trains this many iterations"},
     {"name": "--chunk", "type": int, "default": 50, "help": "training iterations between evaluations"},
     {"name": "--max_train_s", "type": float, "default": None, "help": "also end each run after this much training"},
+    {
+        "name": "--deadline_s",
+        "type": float,
+        "default": None,
+        "help": "each run writes its result within this many seconds of its start (speedrun.py --deadline_s)",
+    },
     {"name": "--num_envs", "type": cli.positive_int, "default": None},
     {"name": "--eval_episodes", "type": int, "default": 1000, "help": "episodes of every evaluation"},
     {"name": "--metric", "default": "grasp", "help": "the success flag of the result (grasp, lift, reach, ...)"},

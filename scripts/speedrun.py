@@ -2,6 +2,7 @@
 deterministic episodes (untimed), and report the time to 50 / 90 / 95 % success.
 
     python scripts/speedrun.py --task=franka_grasp_snn --seed 1 [--max_train_s 120] [--chunk 5] [--keep_training]
+                               [--deadline_s 540]   # the result written 540 s after the start at the latest
                                [--save_best]   # also keep the best evaluated policy, not only the final one
     python scripts/speedrun.py --summarize RESULT.json [...]      # the Markdown table of several runs
 
@@ -26,6 +27,13 @@ SPEEDRUN_FLAGS = [
         "type": float,
         "default": 120.0,
         "help": "stop after this much training (s): the last chunk is cut to end within an iteration of it",
+    },
+    {
+        "name": "--deadline_s",
+        "type": float,
+        "default": None,
+        "help": "write the result within this many seconds of the start: training ends where the evaluations "
+        "and the save still fit (for a job with a wall-clock limit, whatever the start-up takes)",
     },
     {"name": "--chunk", "type": int, "default": 5, "help": "training iterations between evaluations"},
     {"name": "--eval_episodes", "type": int, "default": 1000, "help": "episodes of every evaluation"},

@@ -97,6 +97,7 @@ def speedrun(args, start: float) -> dict:
         startup,
         stop_at_last_threshold=not args.keep_training,
         best_path=checkpoint[: -len(".pt")] + "_best.pt" if args.save_best else None,
+        deadline_s=args.deadline_s,
     )
     final = evaluate_fixed(eval_env, runner, args.eval_episodes, args.eval_seed)
     steps = run["iterations"] * env.num_envs * train_cfg.runner.num_steps_per_env
@@ -111,7 +112,8 @@ def speedrun(args, start: float) -> dict:
         "overrides": args.overrides,
         "phases_s": clock.phases,
         "startup_s": startup,
-        "env_steps_per_s": steps / run["train_s"],
+        "env_steps_per_s": steps / run["train_s"] if run["train_s"] else 0.0,  # 0: the deadline came first
+        "deadline_s": args.deadline_s,
         **run,
         "final": final,
         "torch": torch.__version__,
@@ -139,8 +141,9 @@ def speedrun_or_summary(args, start: float) -> str:
             with open(name) as f:
                 results.append(json.load(f))
         return markdown_table(results)
-    if args.chunk < 1 or args.eval_episodes < 1 or args.max_train_s <= 0:
-        raise ValueError("--chunk, --eval_episodes and --max_train_s must be positive")
+    deadline = 1.0 if args.deadline_s is None else args.deadline_s
+    if args.chunk < 1 or args.eval_episodes < 1 or args.max_train_s <= 0 or deadline <= 0:
+        raise ValueError("--chunk, --eval_episodes, --max_train_s and --deadline_s must be positive")
     flags = ("resume", "load_run", "checkpoint", "checkpoint_path")
     loading = [flag for flag in flags if getattr(args, flag) is not None and getattr(args, flag) is not False]
     if loading:  # otherwise --checkpoint_path alone would be ignored and the run timed from scratch in silence

@@ -31,10 +31,12 @@ def _registered_tasks() -> list:
 def check_flags(args) -> None:
     """ValueError for flags of args.mode that cannot be; fills in run's default --out."""
     if args.mode == "sweep":
-        numbers = (args.parallel, args.max_iterations, args.chunk, args.eval_episodes, args.max_train_s or 1)
-        if min(numbers) <= 0:
+        numbers = (args.parallel, args.max_iterations, args.chunk, args.eval_episodes)
+        optional = [value for value in (args.max_train_s, args.deadline_s) if value is not None]  # 0 too
+        if min([*numbers, *optional]) <= 0:
             raise ValueError(
-                "--parallel, --max_iterations, --chunk, --eval_episodes and --max_train_s must be positive"
+                "--parallel, --max_iterations, --chunk, --eval_episodes, --max_train_s and --deadline_s must be "
+                "positive"
             )
         if min(args.seeds) < 0 or len(set(args.seeds)) != len(args.seeds):
             raise ValueError(f"--seeds must be distinct and >= 0 (a sweep names its seeds), got {args.seeds}")
@@ -121,6 +123,7 @@ def speedrun_command(args, seed: int) -> list:
         f"--out={os.path.join(args.out, 'speedrun')}",
     ]
     cmd += [f"--num_envs={args.num_envs}"] if args.num_envs else []
+    cmd += [f"--deadline_s={args.deadline_s}"] if args.deadline_s else []
     cmd += ["--force"] if args.force else []
     for item in args.overrides:
         cmd += ["--set", item]

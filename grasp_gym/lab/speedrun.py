@@ -14,6 +14,7 @@ from grasp_gym.eval.evaluation import evaluate_policy
 from grasp_gym.lab.run_logs import first_reaching
 
 THRESHOLDS = (0.5, 0.9, 0.95)
+FIRST_EVALUATION_GUESS_S = 30.0  # what a deadline keeps for an evaluation before one was timed (8-12 s on an H100)
 
 
 class Clock:
@@ -74,6 +75,13 @@ def next_chunk(chunk: int, iterations_left: int, seconds_left: float, s_per_iter
     return n
 
 
+def training_left_before(deadline_s: float, since_start_s: float, longest_evaluation_s: float | None) -> float:
+    """Seconds of training that still let a run write its result by deadline_s from its start: what is left, less
+    two evaluations (the one after the chunk and the final one) at the longest timed so far, and 5 s to save."""
+    evaluation = FIRST_EVALUATION_GUESS_S if longest_evaluation_s is None else longest_evaluation_s
+    return deadline_s - since_start_s - 2 * evaluation - 5.0
+
+
 def train_with_evaluations(
     runner,
     eval_env,
@@ -87,16 +95,24 @@ def train_with_evaluations(
     startup_s: float,
     stop_at_last_threshold: bool = True,
     best_path: str | None = None,
+    deadline_s: float | None = None,
 ) -> dict:
     """Learn in chunks of iterations; after each, evaluate (untimed). Stops once the last threshold is reached
     (unless stop_at_last_threshold is False), or at max_train_s of training, or max_iterations. Returns the points
     and the time to each threshold, in seconds of training and from process start (startup_s + training: the
     evaluations are not counted). With best_path, the policy of the best evaluation so far (the first of equals) is
-    saved there after that evaluation, untimed, and "best" names its iteration and success."""
+    saved there after that evaluation, untimed, and "best" names its iteration and success. With deadline_s
+    (seconds from the clock's start) training also ends where the evaluations and the save still fit before it, so
+    a run whose start-up took longer than planned trains less instead of being killed with nothing written."""
     steps_per_iteration = runner.env.num_envs * runner.cfg["num_steps_per_env"]
-    points, train_s, done_iterations, rate, best = [], 0.0, 0, None, None
+    points, train_s, done_iterations, rate, best, longest_evaluation = [], 0.0, 0, None, None, None
     while done_iterations < max_iterations and train_s < max_train_s:
-        chunk = next_chunk(iterations_per_chunk, max_iterations - done_iterations, max_train_s - train_s, rate)
+        seconds_left = max_train_s - train_s
+        if deadline_s is not None:
+            seconds_left = min(seconds_left, training_left_before(deadline_s, clock.since_start(), longest_evaluation))
+            if seconds_left <= 0:
+                break
+        chunk = next_chunk(iterations_per_chunk, max_iterations - done_iterations, seconds_left, rate)
         clock.sync()
         start = time.perf_counter()
         runner.learn(num_learning_iterations=chunk, init_at_random_ep_len=done_iterations == 0)
@@ -105,7 +121,9 @@ def train_with_evaluations(
         train_s += elapsed
         rate = elapsed / chunk
         done_iterations += chunk
+        evaluation_start = time.perf_counter()
         result = evaluate_fixed(eval_env, runner, episodes, eval_seed)
+        longest_evaluation = max(longest_evaluation or 0.0, time.perf_counter() - evaluation_start)
         point = {
             "iteration": runner.current_learning_iteration,
             "env_steps": done_iterations * steps_per_iteration,

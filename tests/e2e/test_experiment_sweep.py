@@ -93,7 +93,8 @@ def test_sweep_report_of_mixed_or_wrong_files_is_a_one_line_error(tmp_path, spee
     [
         (["--seeds", "1", "1"], "--seeds must be distinct and >= 0"),
         (["--seeds", "1", "--task", "no_such_task"], "unknown task 'no_such_task'; registered: "),
-        (["--seeds", "1", "--parallel", "0"], "--parallel, --max_iterations, --chunk, --eval_episodes and"),
+        (["--seeds", "1", "--parallel", "0"], "--eval_episodes, --max_train_s and --deadline_s must be positive"),
+        (["--seeds", "1", "--deadline_s", "-5"], "--eval_episodes, --max_train_s and --deadline_s must be positive"),
         (["--seeds", "1", "--num_envs", "0"], "--num_envs: must be a positive integer, got 0"),
     ],
 )
@@ -119,7 +120,7 @@ def test_sweep_trains_two_seeds_at_once_and_writes_their_seeds_json(tmp_path):
     out = tmp_path / "out"
     cmd = ["sweep", "--task", "franka_reach_snn", "--seeds", "1", "2", "--parallel", "2", "--max_iterations", "2"]
     cmd += ["--chunk", "1", "--num_envs", "4", "--eval_episodes", "4", "--metric", "reach"]
-    cmd += ["--set", "env.episode_length_s=0.3", "--out", out]
+    cmd += ["--set", "env.episode_length_s=0.3", "--deadline_s", "9999", "--out", out]
     p = run_script("experiment.py", *cmd, log_dir=tmp_path / "logs", timeout=240)
     assert p.returncode == 0, p.stderr[-3000:] + p.stdout[-3000:]
     doc = json.loads((out / "seeds_franka_reach_snn.json").read_text())
@@ -129,6 +130,7 @@ def test_sweep_trains_two_seeds_at_once_and_writes_their_seeds_json(tmp_path):
     for run in doc["runs"]:
         speedrun = json.loads((out / "speedrun" / run["speedrun"]).read_text())
         assert [pt["iteration"] for pt in speedrun["points"]] == [0, 1]  # an evaluation after each chunk of 1
+        assert speedrun["deadline_s"] == 9999.0  # passed on to every run
         assert run["final_success"] == speedrun["final"]["reach_rate"]
         k = speedrun["final"]["reach_successes"]
         assert run["wilson_95"] == pytest.approx(list(wilson_interval(k, 4)))

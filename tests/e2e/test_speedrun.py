@@ -64,13 +64,18 @@ def test_speedrun_writes_phases_points_and_time_to_thresholds(tmp_path):
     resumed = run_script("speedrun.py", *args, "--force", "--checkpoint_path", result["checkpoint"], log_dir=tmp_path)
     assert resumed.returncode == 2 and "--checkpoint_path belong to train.py" in resumed.stderr
     assert os.path.isfile(result["checkpoint"])  # refused before anything was replaced
-    # the same day, task and seed into another folder: its own policy file, the first one's left as it was
+    bad = run_script("speedrun.py", *args, "--deadline_s", "0", log_dir=tmp_path)
+    assert bad.returncode == 2 and "--deadline_s must be positive" in bad.stderr
+    # the same day, task and seed into another folder: its own policy file, the first one's left as it was. Its
+    # deadline came before the start-up ended: no training, but the result is written, the untrained policy evaluated
     with open(result["checkpoint"], "rb") as f:
         first_policy = f.read()
-    other = run_script("speedrun.py", *args, "--out", str(tmp_path / "other"), log_dir=tmp_path)
+    other = run_script("speedrun.py", *args, "--out", str(tmp_path / "other"), "--deadline_s", "1", log_dir=tmp_path)
     assert other.returncode == 0, other.stderr[-3000:]
     with open(tmp_path / "other" / name) as f:
         second = json.load(f)
+    assert second["deadline_s"] == 1.0 and second["iterations"] == 0 and second["points"] == []
+    assert second["env_steps_per_s"] == 0.0 and second["final"]["episodes"] == 4
     assert os.path.basename(second["checkpoint"]).startswith(name[: -len(".json")] + "_")
     assert second["checkpoint"] != result["checkpoint"] and os.path.isfile(second["checkpoint"])
     with open(result["checkpoint"], "rb") as f:

@@ -29,11 +29,11 @@ T0=$(date +%s)
 name=$1 task=$2 its=$3; shift 3
 seeds=(); while [ $# -gt 0 ] && [ "$1" != -- ]; do seeds+=("$1"); shift; done; [ "${1:-}" = -- ] && shift
 limit=${LIMIT_S:-$((575 - $(date +%s) + T0))}
-# the runs also stop training in time to evaluate and write their JSONs (start-up 115 s cold, 21 s warm; the
-# evaluations and the final one about 60 s): a run cut short says so in its iterations, a killed one writes nothing
-startup=$([ "${INSTALL:-0}" = 1 ] && echo 120 || echo 30)
+# each run writes its JSON by the deadline, whatever its start-up took (cold 144-229 s, warm 21-56 s), training less
+# where it took long: a run cut short says so in its iterations, a killed one writes nothing. 25 s stay for the
+# seeds JSON and the tar
 timeout "$limit" python3 scripts/experiment.py sweep --task "$task" --seeds "${seeds[@]}" --parallel ${#seeds[@]} \
-  --max_iterations "$its" --max_train_s $((limit - startup - 90)) --out /tmp/gpujobs/$name "$@"
+  --max_iterations "$its" --deadline_s $((limit - 25)) --out /tmp/gpujobs/$name "$@"
 # the runs' policies too (a few hundred kB each), so a failing one can be played on the CPU
 for j in /tmp/gpujobs/$name/speedrun/*.json; do
   cp "$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["checkpoint"])' "$j")" /tmp/gpujobs/$name/speedrun/ 2>/dev/null

@@ -70,3 +70,36 @@ def test_save_best_keeps_the_policy_of_the_first_best_evaluation(runner_and_eval
     for key, value in snapshots[1].items():
         assert torch.equal(saved["actor_state_dict"][key], value)
     assert any(not torch.equal(snapshots[1][k], snapshots[3][k]) for k in snapshots[1])  # training moved on since
+
+
+@pytest.mark.parametrize(
+    "since_start, longest_evaluation, expected",
+    [
+        (40.0, 10.0, 100.0 - 40.0 - 2 * 10.0 - 5.0),  # two evaluations at the longest timed, 5 s to save
+        (40.0, None, 100.0 - 40.0 - 2 * speedrun.FIRST_EVALUATION_GUESS_S - 5.0),  # none timed yet: the guess
+        (99.0, 1.0, -6.0),  # past it: no more training
+    ],
+)
+def test_the_deadline_keeps_two_evaluations_and_the_save(since_start, longest_evaluation, expected):
+    assert speedrun.training_left_before(100.0, since_start, longest_evaluation) == pytest.approx(expected)
+
+
+class ScriptedClock(speedrun.Clock):
+    """A clock whose time since the start is read from a list: a slow start-up without waiting for one."""
+
+    def __init__(self, seconds_since_start):
+        super().__init__(time.perf_counter(), "cpu")
+        self.readings = iter(seconds_since_start)
+
+    def since_start(self) -> float:
+        return next(self.readings)
+
+
+@pytest.mark.parametrize("readings, iterations", [([0.0, 1000.0], 1), ([1000.0], 0)])
+def test_a_deadline_ends_training_where_the_result_still_fits(runner_and_eval_env, readings, iterations):
+    runner, eval_env = runner_and_eval_env
+    clock = ScriptedClock(readings)  # 100 s deadline: 35 s of training left at 0 s, none at 1000 s
+    run = speedrun.train_with_evaluations(
+        runner, eval_env, clock, "reach_rate", 1, 1e9, 3, 4, 0, 0.0, stop_at_last_threshold=False, deadline_s=100.0
+    )
+    assert run["iterations"] == iterations and len(run["points"]) == iterations  # of max_iterations 3
