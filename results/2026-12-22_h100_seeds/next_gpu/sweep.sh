@@ -1,6 +1,6 @@
 # The GPU session's calls, each started the moment the last returns (the machine stays warm 30 s), after
 # `../shared/gpu/prepare` has packed .gpu/part1..N and `bash .gpu/partK/take` (carry .gpu/partK) ran for every part
-# but the last; the call with INSTALL=1 carries the last part and installs. It also pays the cold compile (115 s at
+# but the last; the call with INSTALL=1 carries the last part and installs. It also pays the cold compile (115-229 s at
 # start-up on the H100, against 21-33 s warm), so it runs at most three runs of 300 iterations (two took 330 s).
 # Warm: one run alone ~145 s (63 s of training), five at once ~485 s, six 521 s (LIMIT_S=585), three ~220 s.
 # Run on 2026-12-22 (fifth session): novn, seeds_a, seeds_b (results/2026-12-22_h100_sweep10/).
@@ -8,15 +8,20 @@
 # Run on 2026-12-22 (seventh session): b64, ramp6 + rb6 + half6, ramp_a, ramp_b (results/2026-12-22_h100_open_ramp/).
 # Run on 2026-12-24 (eighth session): ann_a, ann_b, ann_c + snnv + annv, dr + pick (results/2026-12-24_h100_recipe/);
 # the recipe is the default since, so no --set is needed for it.
-# Next (issue 50's DR and LCC x 5, issue 28's held starts; ~1500 s of the session's 1800):
-#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh lcc_a franka_grasp_snn_lcc 500 1 2 3        (~400 s cold)
-#   export LIMIT_S=585; bash .../sweep.sh dr franka_grasp_snn_dr 300 1 4 5 &
-#     bash .../sweep.sh lcc_b franka_grasp_snn_lcc 500 4 5; wait                                              (~490 s)
-#   export LIMIT_S=585; bash .../sweep.sh held franka_pick_snn 300 1 2 3 -- --metric pick \
-#     --set "init_state.pre_grasp.grid_z=[0.0,0.08,0.16]" & bash .../sweep.sh annv3 franka_grasp_ann_vanilla 300 3; wait
-# (LCC learned in 420-440 iterations before: 500 lets the time limit end its runs, which then say so in their
-# iterations.) Then on the CPU: sweep-report per task, and scripts/robustness.py on the DR policies (issue 27's table; 128
-# episodes of each setting take ~6 min a policy on 2 cores).
+# Run on 2026-12-25 (ninth session): lcc_a (killed: start-up 229 s, not the 120 s then guessed), dr + lcc_b, lcc_c
+# (results/2026-12-25_h100_dr_lcc/); the runs have written their results by a deadline since (--deadline_s).
+# Next (~1500 s of the session's 1800): issue 50's LCC x 5 at +-1.5 std (results/2026-12-25_cpu_lcc_resolution/),
+# issue 28's held starts, issue 27's DR step cost:
+#   B="--set train.actor.snn.encoder_low=-1.5 --set train.actor.snn.encoder_high=1.5 \
+#      --set train.critic.snn.encoder_low=-1.5 --set train.critic.snn.encoder_high=1.5"
+#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh lcc15_a franka_grasp_snn_lcc 500 1 2 3 -- $B   (575 s)
+#   export LIMIT_S=585; bash .../sweep.sh lcc15_b franka_grasp_snn_lcc 500 4 5 -- $B &
+#     bash .../sweep.sh held franka_pick_snn 300 1 2 3 -- --metric pick \
+#     --set "init_state.pre_grasp.grid_z=[0.0,0.08,0.16]"; wait                                            (585 s)
+#   then, in what is left: benchmark.py --sections env --num_envs 8192 --repeats 5 for franka_grasp_snn_dr and
+#   franka_grasp_snn, one after the other, each alone (issue 27's <= 10 %)
+# (LCC runs 0.16 M env-steps/s with three at once: 500 iterations do not fit a call, the deadline ends them and
+# their iterations say so.) Then on the CPU: sweep-report per task.
 # Every run's checkpoint comes back in NAME.tgz (speedrun/*.pt), for play.py --geometry on the CPU.
 # LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s, and each run's
 # training ends in time to write its result.
