@@ -88,5 +88,5 @@ ok = succ & (ended_at == T)
 print("successful episodes, last 100 decisions: d_align %.3f height %+.3f opening %.3f rise %.3f" % tuple(float(torch.nanmean(last(k)[ok])) for k in ["d_align", "height", "opening", "rise"]))
 import statistics
 bes=[s for s in rows if s["class"].startswith("beside")]
-print("beside: median d_align %.3f, cube moved %.3f, grip to cube start %.3f, min d_mid %.3f, height %+.3f, opening %.3f" % tuple(statistics.median(s[k] for s in bes) for k in ["d_align","cube_moved","grip_to_start","min_d_mid","height","opening"]))
+if bes: print("beside: median d_align %.3f, cube moved %.3f, grip to cube start %.3f, min d_mid %.3f, height %+.3f, opening %.3f" % tuple(statistics.median(s[k] for s in bes) for k in ["d_align","cube_moved","grip_to_start","min_d_mid","height","opening"]))
 json.dump({"episodes": n, "successes": int(succ.sum()), "classes": classes, "failures": rows}, open(os.path.join(args.out, "failures.json"), "w"), indent=1)
