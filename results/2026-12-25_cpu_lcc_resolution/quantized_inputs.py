@@ -18,22 +18,27 @@ from grasp_gym.modules.encoders import lcc_spike_times
 from grasp_gym.registry import task_registry
 
 TASK = "franka_grasp_snn"
-# name -> (low, high, T, tanh scale or None): linear min-max bins as the task's LCC, or tanh-companded ones
+# the actor's inputs: grip_pos 0-2, cube_pos 3-5, delta 6-8, yaw 9-10, tilt 11-12, fingers 13-14, grip_vel 15-17
+DELTA = [6, 7, 8]
+OTHERS = [i for i in range(18) if i not in DELTA]
+# name -> (low, high, T, tanh scale or None, inputs left exact): min-max bins as the task's LCC, or tanh-companded
 CODES = {
     "direct": None,
-    "lcc_3std_T8": (-3.0, 3.0, 8, None),  # franka_grasp_snn_lcc's code
-    "lcc_1.5std_T8": (-1.5, 1.5, 8, None),
-    "lcc_3std_T16": (-3.0, 3.0, 16, None),
-    "tanh1_T8": (-1.0, 1.0, 8, 1.0),  # x̂ = (1 + tanh(x / 1)) / 2: bins 0.29 std wide at 0, nothing clipped
+    "lcc_3std_T8": (-3.0, 3.0, 8, None, []),  # franka_grasp_snn_lcc's code
+    "lcc_1.5std_T8": (-1.5, 1.5, 8, None, []),
+    "lcc_3std_T16": (-3.0, 3.0, 16, None, []),
+    "tanh1_T8": (-1.0, 1.0, 8, 1.0, []),  # x̂ = (1 + tanh(x / 1)) / 2: bins 0.29 std wide at 0, nothing clipped
+    "lcc_3std_T8_delta_exact": (-3.0, 3.0, 8, None, DELTA),  # which inputs' bins cost the grasps
+    "lcc_3std_T8_only_delta": (-3.0, 3.0, 8, None, OTHERS),
 }
 
 
 class BinCentres(nn.Module):
     """The normalized observation as the decoder of its LCC spike time would see it: its bin's centre."""
 
-    def __init__(self, low, high, timesteps, tanh_scale):
+    def __init__(self, low, high, timesteps, tanh_scale, exact):
         super().__init__()
-        self.low, self.high, self.timesteps, self.tanh_scale = low, high, timesteps, tanh_scale
+        self.low, self.high, self.timesteps, self.tanh_scale, self.exact = low, high, timesteps, tanh_scale, exact
 
     def forward(self, x):
         squashed = x if self.tanh_scale is None else torch.tanh(x / self.tanh_scale)
@@ -43,6 +48,7 @@ class BinCentres(nn.Module):
         y = self.low + x_hat * (self.high - self.low)
         if self.tanh_scale is not None:
             y = self.tanh_scale * torch.atanh(y.clamp(-1 + 1e-6, 1 - 1e-6))
+        y[:, self.exact] = x[:, self.exact]
         return y
 
 
@@ -52,6 +58,7 @@ def main():
     parser.add_argument("checkpoints", nargs="+")
     parser.add_argument("--episodes", type=int, default=128)
     parser.add_argument("--out", required=True)
+    parser.add_argument("--codes", nargs="+", default=list(CODES), choices=list(CODES))
     args = parser.parse_args()
     env_cfg, train_cfg = task_registry.get_cfgs(TASK, play=True)
     evaluation_settings(env_cfg)
@@ -59,7 +66,8 @@ def main():
     env = task_registry.make_env(TASK, env_cfg, "cpu")
     rows = []
     for checkpoint in args.checkpoints:
-        for name, code in CODES.items():
+        for name in args.codes:
+            code = CODES[name]
             runner = task_registry.make_runner(env, train_cfg, None, "cpu", task=TASK)
             runner.load(checkpoint, load_cfg={"actor": True}, map_location="cpu")
             actor = runner.alg.actor
