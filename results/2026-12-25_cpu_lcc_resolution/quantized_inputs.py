@@ -26,6 +26,7 @@ CODES = {
     "direct": None,
     "lcc_3std_T8": (-3.0, 3.0, 8, None, []),  # franka_grasp_snn_lcc's code
     "lcc_1.5std_T8": (-1.5, 1.5, 8, None, []),
+    "lcc_1std_T8": (-1.0, 1.0, 8, None, []),  # bins as fine as tanh's at 0, everything beyond 1 std clipped
     "lcc_3std_T16": (-3.0, 3.0, 16, None, []),
     "tanh1_T8": (-1.0, 1.0, 8, 1.0, []),  # x̂ = (1 + tanh(x / 1)) / 2: bins 0.29 std wide at 0, nothing clipped
     "lcc_3std_T8_delta_exact": (-3.0, 3.0, 8, None, DELTA),  # which inputs' bins cost the grasps
