@@ -1,6 +1,6 @@
 """Classify the failing episodes of a grasp policy (one episode per env, real simulator, env and policy as
 grasp_gym/cli/play.py builds them): where the gripper is, how open, contacts, grasp streaks, cube motion.
-Takes play.py's flags; pass --set init_state.pre_grasp.share=0.0 for the task's own starts. Writes OUT/failures.json.
+Takes play.py's flags and, as play.py does, plays from the task's own start. Writes OUT/failures.json.
 A probe kept with its page, not a tool: the 2026-12-24 ANN seed-6 numbers came from the same code.
 """
 
@@ -15,7 +15,8 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from play import PLAY_PARAMETERS  # noqa: E402  (scripts/play.py's flags)
 
 from grasp_gym import cli  # noqa: E402
-from grasp_gym.cli import checkpoint_to_load, configs_for  # noqa: E402
+from grasp_gym.cli import checkpoint_to_load  # noqa: E402
+from grasp_gym.cli.play import play_configs  # noqa: E402
 from grasp_gym.registry import task_registry  # noqa: E402
 from grasp_gym.seeding import set_seed  # noqa: E402
 
@@ -106,7 +107,7 @@ def failure_rows(rec, ended_at, steps, success, width) -> list:
 def main() -> None:
     """Play one episode per world, classify the failures, print them and write OUT/failures.json."""
     args = cli.parse_args(PLAY_PARAMETERS, sys.argv[1:])
-    env_cfg, train_cfg = configs_for(args, play=True)
+    env_cfg, train_cfg = play_configs(args)
     path = checkpoint_to_load(args, train_cfg)
     set_seed(train_cfg.seed)
     env = task_registry.make_env(args.task, env_cfg, args.sim_device, True)
