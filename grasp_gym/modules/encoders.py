@@ -29,8 +29,8 @@ def lcc_encode(x: torch.Tensor, low: torch.Tensor, high: torch.Tensor, timesteps
 class LatencyEncoder(nn.Module):
     """LCC encoder with fixed per-input (or scalar) bounds stored as buffers."""
 
-    def __init__(self, input_dim: int, timesteps: int, low=-3.0, high=3.0) -> None:
-        """Broadcast low/high (scalars or length-input_dim lists) and check low < high."""
+    def __init__(self, input_dim: int, timesteps: int, low, high) -> None:
+        """Broadcast low/high (scalars or length-input_dim lists; SnnCfg holds the defaults) and check low < high."""
         super().__init__()
         low_t = torch.as_tensor(low, dtype=torch.float32).flatten()
         high_t = torch.as_tensor(high, dtype=torch.float32).flatten()

@@ -27,8 +27,8 @@ class SnnCfg:
     surrogate = "atan"  # the spike's surrogate gradient in training
     surrogate_slope = 2.0  # its steepness
     encoder = "direct"  # current injection; "lcc" = the paper's latency spike code (docs/spiking.md)
-    encoder_low = -3.0  # LCC's min-max bounds in normalized units; one spike in T steps = T - 1 bins between them
-    encoder_high = 3.0  # (a per-input list works too)
+    encoder_low = -1.5  # LCC's min-max bounds in normalized units; one spike in T steps = T - 1 bins between them:
+    encoder_high = 1.5  # at +-3 a bin of the delta is 4-11 cm wide (docs/decisions.md); a per-input list works too
     input_gain = 2.0  # std of W_in x on unit-variance inputs at initialization: a healthy first spike rate
     compile = "auto"  # torch.compile the T_snn-step simulation: "auto" = on CUDA only
 

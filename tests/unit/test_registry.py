@@ -136,7 +136,18 @@ def test_the_built_in_tasks_log_under_the_names_they_always_had():
     assert task_registry.get_cfgs("franka_grasp_snn")[1].runner.max_iterations == 1500
     lcc = task_registry.get_cfgs("franka_grasp_snn_lcc")[1]
     assert (lcc.actor.snn.encoder, lcc.critic.snn.encoder) == ("lcc", "lcc")
+    bounds = [(net.snn.encoder_low, net.snn.encoder_high) for net in (lcc.actor, lcc.critic)]
+    assert bounds == [(-1.5, 1.5), (-1.5, 1.5)]  # SnnCfg's, which the LCC task keeps
     assert task_registry.get_cfgs("franka_grasp_snn")[1].actor.snn.encoder == "direct"  # the variant left it alone
+
+
+def test_only_the_pick_tasks_start_with_the_cube_in_the_air():
+    starts = {name: task_registry.get_cfgs(name)[0].init_state for name in task_registry.task_names}
+    heights = {name: start.pre_grasp.grid_z for name, start in starts.items() if hasattr(start, "pre_grasp")}
+    assert set(heights) == set(task_registry.task_names) - {"franka_reach_snn"}  # reaching has no cube to start on
+    held = {name for name, grid_z in heights.items() if grid_z != [0.0]}
+    assert held == {"franka_pick_snn", "franka_pick_ann", "franka_pick_snn_dr"}
+    assert heights["franka_pick_snn"] == [0.0, 0.08, 0.16]
 
 
 def test_play_gets_the_play_variant_of_the_env_config():

@@ -19,6 +19,11 @@ class FrankaPickCfg(FrankaGraspCfg):
         # uniformly per env at every reset
         goal_region = {"x": [0.40, 0.65], "y": [-0.20, 0.20], "z": [0.05, 0.30]}
 
+        # two thirds of the pre-grasp starts hold the cube in the air: from there the goal's reward is found, and
+        # the lift leads to it (lift 5 -> 100 %, pick 0.5 -> 11-66 % at 300 iterations; docs/decisions.md)
+        class pre_grasp(FrankaGraspCfg.init_state.pre_grasp):
+            grid_z = [0.0, 0.08, 0.16]
+
     class observations(FrankaGraspCfg.observations):
         policy = PICK_POLICY_TERMS
         critic = PICK_POLICY_TERMS + PICK_PRIVILEGED_TERMS

@@ -117,4 +117,4 @@ def test_lcc_encoder_bounds_per_input():
     spikes = enc(torch.tensor([[1.0, -2.0]]))
     assert spikes[:, 0, 0].tolist() == [1, 0, 0, 0, 0] and spikes[:, 0, 1].tolist() == [0, 0, 0, 0, 1]
     with pytest.raises(ValueError):
-        LatencyEncoder(2, 5, low=[0.0, 0.0, 0.0])
+        LatencyEncoder(2, 5, low=[0.0, 0.0, 0.0], high=1.0)

@@ -74,7 +74,7 @@ def test_lcc_bounds_set_on_the_command_line_reach_both_encoders():
     alg = PPO.construct_algorithm(env.get_observations(), env, cfg, "cpu")
     actor, critic = alg.actor.snn.encoder, alg.critic.snn.encoder
     assert actor.low.tolist() == [-1.5] * 5 and actor.high.tolist() == [1.0] * 5
-    assert critic.low.tolist() == [-2.0] * 7 and critic.high.tolist() == [3.0] * 7  # the default upper bound
+    assert critic.low.tolist() == [-2.0] * 7 and critic.high.tolist() == [1.5] * 7  # the default upper bound
     # 0.25 lies 1.75 / 2.5 of the way up the actor's range: spike time floor((1 - 0.7) * 7) = 2
     assert actor(torch.full((1, 5), 0.25))[:, 0, 0].tolist() == [0, 0, 1, 0, 0, 0, 0, 0]
 
@@ -198,6 +198,27 @@ def test_a_critic_loads_with_the_value_normalization_its_checkpoint_had():
     torch.testing.assert_close(plain(obs).detach(), raw * (100.0 + 0.01) + 200.0)
 
 
+def test_an_lcc_policy_plays_with_the_bounds_it_was_trained_with():
+    """A checkpoint of the +-3 default of before is encoded at +-3 by a model built at today's +-1.5: the bounds
+    are buffers in its state dict."""
+    obs = TensorDict({"policy": torch.tensor([[2.0, -1.0, 0.0]])}, batch_size=[1])
+    old = SpikingModel(
+        obs,
+        {"actor": ["policy"]},
+        "actor",
+        2,
+        hidden_dims=[8],
+        snn={"encoder": "lcc", "encoder_low": -3.0, "encoder_high": 3.0},
+    )
+    today = SpikingModel(obs, {"actor": ["policy"]}, "actor", 2, hidden_dims=[8], snn={"encoder": "lcc"})
+    x = torch.tensor([[2.0, -1.0, 0.0]])
+    # T = 8: at +-1.5, 2 clips to 1 (time 0), -1 lies 1/6 up (floor(5/6 * 7) = 5), 0 halfway (3)
+    assert today.mlp.encoder(x).argmax(0).tolist() == [[0, 5, 3]]
+    today.load_state_dict(old.state_dict())
+    # at +-3: 2 lies 5/6 up (floor(1/6 * 7) = 1), -1 1/3 up (floor(2/3 * 7) = 4), 0 halfway (3)
+    assert today.mlp.encoder(x).argmax(0).tolist() == [[1, 4, 3]]
+
+
 def test_the_snn_section_reaches_the_network_whole_and_unknown_settings_are_refused():
     obs = TensorDict({"policy": torch.randn(4, 5)}, batch_size=[4])
     snn = {"timesteps": 3, "lam": 0.25, "readout": "last", "encoder": "lcc", "encoder_low": -1.0}
@@ -205,7 +226,7 @@ def test_the_snn_section_reaches_the_network_whole_and_unknown_settings_are_refu
     model = SpikingModel(obs, {"actor": ["policy"]}, "actor", 2, hidden_dims=[16], snn=snn)
     net = model.mlp
     assert (net.timesteps, net.lif.lam, net.nlif.lam, net.mean_readout) == (3, 0.25, 0.25, False)
-    assert net.encoder.low.tolist() == [-1.0] * 5 and net.encoder.high.tolist() == [3.0] * 5  # SnnCfg's default
+    assert net.encoder.low.tolist() == [-1.0] * 5 and net.encoder.high.tolist() == [1.5] * 5  # SnnCfg's default
     # MLPModel's own MLP, which the network replaces, draws nothing from the random stream: the network's initial
     # weights are those of the network built alone from the same seed
     torch.manual_seed(3)
