@@ -10,18 +10,16 @@
 # the recipe is the default since, so no --set is needed for it.
 # Run on 2026-12-25 (ninth session): lcc_a (killed: start-up 229 s, not the 120 s then guessed), dr + lcc_b, lcc_c
 # (results/2026-12-25_h100_dr_lcc/); the runs have written their results by a deadline since (--deadline_s).
-# Next (~1500 s of the session's 1800): issue 50's LCC x 5 at +-1.5 std (results/2026-12-25_cpu_lcc_resolution/),
-# issue 28's held starts, issue 27's DR step cost:
-#   B="--set train.actor.snn.encoder_low=-1.5 --set train.actor.snn.encoder_high=1.5 \
-#      --set train.critic.snn.encoder_low=-1.5 --set train.critic.snn.encoder_high=1.5"
-#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh lcc15_a franka_grasp_snn_lcc 500 1 2 3 -- $B   (575 s)
-#   export LIMIT_S=585; bash .../sweep.sh lcc15_b franka_grasp_snn_lcc 500 4 5 -- $B &
-#     bash .../sweep.sh held franka_pick_snn 300 1 2 3 -- --metric pick \
-#     --set "init_state.pre_grasp.grid_z=[0.0,0.08,0.16]"; wait                                            (585 s)
+# Run on 2026-12-25 (tenth session): held (pick, install call), lcc15_a, lcc15_b (results/2026-12-25_h100_pick_held/,
+# results/2026-12-25_h100_lcc15/); both settings are defaults since, so no --set is needed for them.
+# Next (~1500 s of the session's 1800): issue 28's pick at 1000 iterations, each run alone as the issue asks (three at
+# once make 0.29 M env-steps/s each, 1000 iterations would not fit a call; alone ~0.87 M, about 230 s of training):
+#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pick1 franka_pick_snn 1000 1 -- --metric pick (575 s)
+#   LIMIT_S=420 bash .../sweep.sh pick2 franka_pick_snn 1000 2 -- --metric pick                            (~300 s)
+#   LIMIT_S=420 bash .../sweep.sh pick3 franka_pick_snn 1000 3 -- --metric pick                            (~300 s)
 #   then, in what is left: benchmark.py --sections env --num_envs 8192 --repeats 5 for franka_grasp_snn_dr and
 #   franka_grasp_snn, one after the other, each alone (issue 27's <= 10 %)
-# (LCC runs 0.16 M env-steps/s with three at once: 500 iterations do not fit a call, the deadline ends them and
-# their iterations say so.) Then on the CPU: sweep-report per task.
+# Then on the CPU: sweep-report per task.
 # Every run's checkpoint comes back in NAME.tgz (speedrun/*.pt), for play.py --geometry on the CPU.
 # LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s, and each run's
 # training ends in time to write its result.
