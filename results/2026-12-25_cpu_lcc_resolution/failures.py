@@ -104,9 +104,9 @@ def failure_rows(rec, ended_at, steps, success, width) -> list:
     return rows
 
 
-def main() -> None:
-    """Play one episode per world, classify the failures, print them and write OUT/failures.json."""
-    args = cli.parse_args(PLAY_PARAMETERS, sys.argv[1:])
+def env_and_policy(argv: list) -> tuple:
+    """play.py's flags -> (args, env, inference policy, checkpoint path), built as play.py builds them."""
+    args = cli.parse_args(PLAY_PARAMETERS, argv)
     env_cfg, train_cfg = play_configs(args)
     path = checkpoint_to_load(args, train_cfg)
     set_seed(train_cfg.seed)
@@ -114,7 +114,13 @@ def main() -> None:
     train_cfg.runner.resume = False
     runner = task_registry.make_runner(env, train_cfg, None, args.rl_device, task=args.task)
     runner.load(path, map_location=str(args.rl_device))
-    rec, ended_at, steps = record(env, runner.get_inference_policy(device=env.device))
+    return args, env, runner.get_inference_policy(device=env.device), path
+
+
+def main() -> None:
+    """Play one episode per world, classify the failures, print them and write OUT/failures.json."""
+    args, env, policy, _ = env_and_policy(sys.argv[1:])
+    rec, ended_at, steps = record(env, policy)
     # a success is a streak of hold_steps grasped decisions, as the env's grasp_success records it
     success = torch.nan_to_num(rec["streak"], nan=0).max(0).values >= env.cfg.success.hold_steps
     rows = failure_rows(rec, ended_at, steps, success, float(2 * env.cube_half))
@@ -134,6 +140,7 @@ def main() -> None:
         keys = ("d_align", "cube_moved", "grip_to_start", "min_d_mid", "height", "opening")
         print("beside, medians:", {k: round(statistics.median(r[k] for r in beside), 3) for k in keys})
     document = {"episodes": n, "successes": int(success.sum()), "classes": classes, "failures": rows}
+    os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "failures.json"), "w") as f:
         json.dump(document, f, indent=1)
 

@@ -11,14 +11,9 @@ import sys
 
 import torch
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
-from play import PLAY_PARAMETERS  # noqa: E402  (scripts/play.py's flags)
-
-from grasp_gym import cli  # noqa: E402
-from grasp_gym.cli import checkpoint_to_load  # noqa: E402
-from grasp_gym.cli.play import play_configs  # noqa: E402
-from grasp_gym.registry import task_registry  # noqa: E402
-from grasp_gym.seeding import set_seed  # noqa: E402
+# the env and the policy as play.py builds them, with the loader of the LCC page's failure probe
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "2026-12-25_cpu_lcc_resolution"))
+from failures import env_and_policy  # noqa: E402
 
 HEIGHT_BINS = [(0.05, 0.12), (0.12, 0.19), (0.19, 0.26), (0.26, 0.30)]  # m: the goal's height above the table top
 
@@ -79,15 +74,8 @@ def summary(episodes: dict, tolerance: float) -> dict:
 
 def main() -> None:
     """Play one episode per world and print and write where the misses are."""
-    args = cli.parse_args(PLAY_PARAMETERS, sys.argv[1:])
-    env_cfg, train_cfg = play_configs(args)
-    path = checkpoint_to_load(args, train_cfg)
-    set_seed(train_cfg.seed)
-    env = task_registry.make_env(args.task, env_cfg, args.sim_device, True)
-    train_cfg.runner.resume = False
-    runner = task_registry.make_runner(env, train_cfg, None, args.rl_device, task=args.task)
-    runner.load(path, map_location=str(args.rl_device))
-    episodes = play_one_episode(env, runner.get_inference_policy(device=env.device))
+    args, env, policy, path = env_and_policy(sys.argv[1:])
+    episodes = play_one_episode(env, policy)
     result = summary(episodes, env.cfg.success.goal_tolerance)
     print(json.dumps(result, indent=1))
     os.makedirs(args.out, exist_ok=True)
