@@ -19,6 +19,9 @@
 #   LIMIT_S=420 bash .../sweep.sh pick3 franka_pick_snn 1000 3 -- --metric pick                            (~300 s)
 #   then, in what is left: benchmark.py --sections env --num_envs 8192 --repeats 5 for franka_grasp_snn_dr and
 #   franka_grasp_snn, one after the other, each alone (issue 27's <= 10 %)
+# If the 1000-iteration picks stay below 95 %: their misses held the cube 3-5 cm from the goal (tolerance 2.5 cm,
+# results/2026-12-25_h100_pick_held/), so the lever to try first is a sharper goal term, a flag away:
+#   -- --metric pick --set rewards.goal.sharpness=10   (0.76 of its maximum at 2.5 cm and 0.54 at 5 cm, not 0.88 / 0.76)
 # Then on the CPU: sweep-report per task.
 # Every run's checkpoint comes back in NAME.tgz (speedrun/*.pt), for play.py --geometry on the CPU.
 # LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s, and each run's
