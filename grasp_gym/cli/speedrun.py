@@ -141,8 +141,8 @@ def speedrun_or_summary(args, start: float) -> str:
             with open(name) as f:
                 results.append(json.load(f))
         return markdown_table(results)
-    deadline = 1.0 if args.deadline_s is None else args.deadline_s
-    if args.chunk < 1 or args.eval_episodes < 1 or args.max_train_s <= 0 or deadline <= 0:
+    bad_deadline = args.deadline_s is not None and args.deadline_s <= 0
+    if args.chunk < 1 or args.eval_episodes < 1 or args.max_train_s <= 0 or bad_deadline:
         raise ValueError("--chunk, --eval_episodes, --max_train_s and --deadline_s must be positive")
     flags = ("resume", "load_run", "checkpoint", "checkpoint_path")
     loading = [flag for flag in flags if getattr(args, flag) is not None and getattr(args, flag) is not False]

@@ -13,7 +13,8 @@
 # Run on 2026-12-25 (tenth session): held (pick, install call), lcc15_a, lcc15_b (results/2026-12-25_h100_pick_held/,
 # results/2026-12-25_h100_lcc15/); both settings are defaults since, so no --set is needed for them.
 # Next (~1500 s of the session's 1800): issue 28's pick at 1000 iterations, each run alone as the issue asks (three at
-# once make 0.29 M env-steps/s each, 1000 iterations would not fit a call; alone ~0.87 M, about 230 s of training):
+# once make 0.29 M env-steps/s each, 1000 iterations would not fit a call; alone perhaps the 0.87 M the three made
+# together, about 230 s of training; not measured alone yet):
 #   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pick1 franka_pick_snn 1000 1 -- --metric pick (575 s)
 #   LIMIT_S=420 bash .../sweep.sh pick2 franka_pick_snn 1000 2 -- --metric pick                            (~300 s)
 #   LIMIT_S=420 bash .../sweep.sh pick3 franka_pick_snn 1000 3 -- --metric pick                            (~300 s)
