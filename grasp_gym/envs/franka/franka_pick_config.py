@@ -57,6 +57,7 @@ class FrankaPickCfg(FrankaGraspCfg):
         ]
 
     class viewer(FrankaGraspCfg.viewer):
+        camera = "workspace"  # closer than the grasp tasks' overview: the goal in the air stays legible
         goal_marker_radius = 0.012  # m: the goal drawn as a sphere in play.py --video
 
 

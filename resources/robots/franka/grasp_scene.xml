@@ -28,6 +28,8 @@
     <light name="top" pos="0.5 0 2.0" dir="0 0 -1" directional="true" diffuse="0.6 0.6 0.6"/>
     <!-- overview: front-right of the table, looking at (0.4, 0, 0.25) -->
     <camera name="overview" pos="1.5 -1.05 0.9" xyaxes="0.6905 0.7234 0 -0.2843 0.2714 0.9195" fovy="50"/>
+    <!-- workspace: closer, front-right of the cube region, looking at (0.5, 0, 0.13): a pick's goal stays legible -->
+    <camera name="workspace" pos="0.75 -0.85 0.55" xyaxes="0.9594 0.2822 -0.0000 -0.1209 0.4109 0.9036" fovy="60"/>
 
     <!-- floor: visual only -->
     <geom name="floor" type="plane" pos="0 0 -0.75" size="2 2 0.05" material="floor_mat"
