@@ -233,7 +233,10 @@ class FrankaGrasp(FrankaBase):
 
     def _reward_lift(self) -> torch.Tensor:
         """Beyond the paper: cube height above rest while grasped, saturating at success.lift_height (m)."""
+        return self._held_rise(self.cfg.success.lift_height)
+
+    def _held_rise(self, ceiling) -> torch.Tensor:
+        """grasped x the cube's rise above its rest as a fraction of ceiling (m, one or per env), at most 1."""
         g = self.geo
         rise = g.cube_pos[:, 2] - self.world_cube_rest_z()
-        height = torch.clamp(rise / self.cfg.success.lift_height, 0.0, 1.0)
-        return height * g.grasped.float()
+        return torch.clamp(rise / ceiling, 0.0, 1.0) * g.grasped.float()

@@ -59,6 +59,15 @@ class FrankaPick(FrankaGrasp):
         terms["goal_pos"] = self.goal_pos
         return terms
 
+    def _reward_lift(self, stop_at_goal: bool) -> torch.Tensor:
+        """The grasp task's lift term; with stop_at_goal it saturates at the goal's height where that is lower than
+        success.lift_height, so a goal just above the table is not overshot for the lift's pay."""
+        ceiling = self.cfg.success.lift_height
+        if stop_at_goal:
+            goal_rise = self.goal_pos[:, 2] - self.world_cube_rest_z()
+            ceiling = torch.clamp(goal_rise, min=0.01, max=ceiling)  # min: no goal at the cube's rest divides by 0
+        return self._held_rise(ceiling)
+
     def _reward_goal(self, sharpness: float) -> torch.Tensor:
         """grasped x (1 - tanh(sharpness * |goal - cube|)): 1 with the held cube at the goal (m)."""
         return (1.0 - torch.tanh(sharpness * self.goal_distance())) * self.geo.grasped.float()

@@ -38,6 +38,9 @@ class FrankaPickCfg(FrankaGraspCfg):
     class rewards(FrankaGraspCfg.rewards):
         class lift(FrankaGraspCfg.rewards.lift):  # grasped x the cube's rise, saturating at success.lift_height
             scale = 2.0
+            # saturate at the goal's height where that is lower: the misses of goals < 6.5 cm above the table hold
+            # the cube above them (results/2026-12-25_h100_h200_pick/); untried in training, so off
+            stop_at_goal = False
 
         class goal:  # grasped x (1 - tanh(sharpness x |goal - cube|))
             scale = 4.0

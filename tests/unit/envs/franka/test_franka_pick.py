@@ -54,6 +54,24 @@ def test_goal_observation_and_reward_by_hand(pick_env):
     env.reset()
 
 
+def test_the_lift_term_can_stop_paying_at_a_low_goals_height(pick_env):
+    env = pick_env
+    env.reset()
+    rest = env.world_cube_rest_z()
+    lift_height = env.cfg.success.lift_height  # 4 cm
+    cube = env.geo.cube_pos.clone()
+    cube[:, 2] = rest + torch.tensor([0.01, 0.02, 0.03, 0.05])  # rises of 1, 2, 3 and 5 cm, held
+    env.geo = dataclasses.replace(env.geo, cube_pos=cube, grasped=torch.ones(NUM_ENVS, dtype=torch.bool))
+    env.goal_pos[:, 2] = rest + 0.025  # a goal 2.5 cm above the resting cube: below the lift's 4 cm
+    as_grasp_task = torch.tensor([0.01, 0.02, 0.03, 0.05]).div(lift_height).clamp(max=1.0)
+    assert torch.allclose(env._reward_lift(stop_at_goal=False), as_grasp_task, atol=1e-5)  # 0.25 0.5 0.75 1
+    assert torch.allclose(env._reward_lift(stop_at_goal=True), torch.tensor([0.4, 0.8, 1.0, 1.0]), atol=1e-5)
+    env.goal_pos[:, 2] = rest + 0.20  # a goal above the lift height: the same as the grasp task's term
+    assert torch.allclose(env._reward_lift(stop_at_goal=True), as_grasp_task, atol=1e-5)
+    assert env.cfg.rewards.lift.stop_at_goal is False  # the trained default, until a run shows it helps
+    env.reset()
+
+
 def test_success_needs_the_cube_held_within_the_tolerance_of_the_goal(pick_env, monkeypatch):
     env = pick_env
     monkeypatch.setattr(env.cfg.init_state, "joint_noise", 0.0)
