@@ -12,17 +12,18 @@
 # (results/2026-12-25_h100_dr_lcc/); the runs have written their results by a deadline since (--deadline_s).
 # Run on 2026-12-25 (tenth session): held (pick, install call), lcc15_a, lcc15_b (results/2026-12-25_h100_pick_held/,
 # results/2026-12-25_h100_lcc15/); both settings are defaults since, so no --set is needed for them.
-# Next (~1500 s of the session's 1800): issue 28's pick at 1000 iterations, each run alone as the issue asks (three at
-# once make 0.29 M env-steps/s each, 1000 iterations would not fit a call; alone perhaps the 0.87 M the three made
-# together, about 230 s of training; not measured alone yet):
-#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pick1 franka_pick_snn 1000 1 -- --metric pick (575 s)
-#   LIMIT_S=420 bash .../sweep.sh pick2 franka_pick_snn 1000 2 -- --metric pick                            (~300 s)
-#   LIMIT_S=420 bash .../sweep.sh pick3 franka_pick_snn 1000 3 -- --metric pick                            (~300 s)
-#   then, in what is left: benchmark.py --sections env --num_envs 8192 --repeats 5 for franka_grasp_snn_dr and
-#   franka_grasp_snn, one after the other, each alone (issue 27's <= 10 %)
-# If the 1000-iteration picks stay below 95 %: their misses held the cube 3-5 cm from the goal (tolerance 2.5 cm,
-# results/2026-12-25_h100_pick_held/), so the lever to try first is a sharper goal term, a flag away:
-#   -- --metric pick --set rewards.goal.sharpness=10   (0.76 of its maximum at 2.5 cm and 0.54 at 5 cm, not 0.88 / 0.76)
+# Run on 2026-12-25 (eleventh session): pick1 (H100, alone, install call), then the H100 was taken back; pick23 (H200,
+# seeds 2 + 3 at once, install call, LIMIT_S=515) (results/2026-12-25_h100_h200_pick/).
+# Next (~1500 s of the session's 1800): issue 28's runs alone, as seed 1 ran (569 s with the cold compile: 216 s of
+# start-up, 244 s of training for 1000 iterations at 0.81 M env-steps/s; warm start-up was 34 s last session):
+#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pick2 franka_pick_snn 1000 2 -- --metric pick  (~570 s)
+#   LIMIT_S=360 bash .../sweep.sh pick3 franka_pick_snn 1000 3 -- --metric pick                                 (~310 s warm)
+#   LIMIT_S=360 bash .../sweep.sh pann1 franka_pick_ann 1000 1 -- --metric pick                                 (~300 s warm)
+#   then franka_pick_ann seeds 2, 3 and franka_lift_snn seeds 1-3 (-- --metric lift) in the next session.
+# Levers, each a flag away: the low goals that seeds 2 and 3 miss, -- --set rewards.lift.stop_at_goal=True; placed and
+# static (24.6 / 16.1 / 69.7 %) needs a stillness term that is not built.
+# Leftover: benchmark.py --sections env --num_envs 8192 --repeats 5 for franka_grasp_snn_dr and franka_grasp_snn, one
+# after the other, each alone (issue 27's <= 10 %).
 # Then on the CPU: sweep-report per task.
 # Every run's checkpoint comes back in NAME.tgz (speedrun/*.pt), for play.py --geometry on the CPU.
 # LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s, and each run's
