@@ -72,6 +72,13 @@ class FrankaPick(FrankaGrasp):
         """grasped x (1 - tanh(sharpness * |goal - cube|)): 1 with the held cube at the goal (m)."""
         return (1.0 - torch.tanh(sharpness * self.goal_distance())) * self.geo.grasped.float()
 
+    def _reward_static(self, sharpness: float) -> torch.Tensor:
+        """placed x (1 - tanh(sharpness * |arm joint speeds|)), ManiSkill3 PickCube's stillness reward: 1 with the
+        held cube within success.goal_tolerance of the goal and the arm at rest (s/rad)."""
+        placed = (self.goal_distance() < self.cfg.success.goal_tolerance) & self.geo.grasped
+        speed = torch.linalg.norm(self.sim.qvel[:, self.arm_vadr], dim=-1)
+        return (1.0 - torch.tanh(sharpness * speed)) * placed.float()
+
     def _episode_metric_names(self) -> list:
         return super()._episode_metric_names() + ["Success/pick", "Success/placed_static"]
 

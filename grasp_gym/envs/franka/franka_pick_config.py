@@ -46,6 +46,10 @@ class FrankaPickCfg(FrankaGraspCfg):
             scale = 4.0
             sharpness = 5.0  # 1/m, ManiSkill3 PickCube's place reward: 0.88 of its maximum at 2.5 cm
 
+        class static:  # placed x (1 - tanh(sharpness x |arm joint speeds|)), ManiSkill3 PickCube's stillness reward
+            scale = 0.0  # off: untried in training (placed and static is 16-70 % without it, pick 91-100 %)
+            sharpness = 5.0  # s/rad, ManiSkill3's
+
     class success(FrankaGraspCfg.success):
         goal_tolerance = 0.025  # m: the cube centre within this of the goal counts as placed (ManiSkill3)
         static_joint_speed = 0.2  # rad/s: every arm joint slower than this counts as the arm at rest (ManiSkill3)

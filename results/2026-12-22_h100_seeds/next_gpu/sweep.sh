@@ -21,7 +21,8 @@
 #   LIMIT_S=360 bash .../sweep.sh pann1 franka_pick_ann 1000 1 -- --metric pick                                 (~300 s warm)
 #   then franka_pick_ann seeds 2, 3 and franka_lift_snn seeds 1-3 (-- --metric lift) in the next session.
 # Levers, each a flag away: the low goals that seeds 2 and 3 miss, -- --set rewards.lift.stop_at_goal=True; placed and
-# static (24.6 / 16.1 / 69.7 %) needs a stillness term that is not built.
+# static (24.6 / 16.1 / 69.7 %), -- --set rewards.static.scale=4 (ManiSkill's stillness reward, off by default, at the goal
+# term's scale as ManiSkill weighs place and static alike).
 # Leftover: benchmark.py --sections env --num_envs 8192 --repeats 5 for franka_grasp_snn_dr and franka_grasp_snn, one
 # after the other, each alone (issue 27's <= 10 %).
 # Then on the CPU: sweep-report per task.

@@ -72,6 +72,26 @@ def test_the_lift_term_can_stop_paying_at_a_low_goals_height(pick_env):
     env.reset()
 
 
+def test_the_stillness_term_pays_a_held_cube_at_the_goal_with_the_arm_at_rest(pick_env, monkeypatch):
+    from grasp_gym.envs.base.reward_terms import bind_reward_terms
+
+    env = pick_env
+    env.reset()
+    assert "static" not in env.reward_functions  # scale 0 by default: neither computed nor logged
+    env.geo = dataclasses.replace(env.geo, grasped=torch.tensor([True, True, True, False]))
+    env.goal_pos.copy_(env.geo.cube_pos)  # every cube at its goal ...
+    env.goal_pos[2, 2] += 0.03  # ... but env 2's, 3 cm off (beyond the 2.5 cm tolerance); env 3's is not held
+    qvel = env.sim.qvel.clone()
+    qvel[:, env.arm_vadr] = 0.0
+    qvel[1, env.arm_vadr] = 0.1  # env 1: each of the seven arm joints at 0.1 rad/s, |q_dot| = 0.1 sqrt(7)
+    env.sim.qvel.copy_(qvel)
+    expected = torch.tensor([1.0, 1.0 - math.tanh(5.0 * 0.1 * math.sqrt(7)), 0.0, 0.0])
+    monkeypatch.setattr(env.cfg.rewards.static, "scale", 1.0)  # as --set rewards.static.scale=1 would
+    _, functions, _ = bind_reward_terms(env, env.cfg.rewards)
+    assert torch.allclose(functions["static"](), expected, atol=1e-6)
+    env.reset()
+
+
 def test_success_needs_the_cube_held_within_the_tolerance_of_the_goal(pick_env, monkeypatch):
     env = pick_env
     monkeypatch.setattr(env.cfg.init_state, "joint_noise", 0.0)
