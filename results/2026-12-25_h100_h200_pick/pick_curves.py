@@ -40,24 +40,11 @@ def main() -> None:
         by_steps.plot(steps, static, ls=":", color=line.get_color())
         by_time.plot(seconds, pick, marker="o", ms=3, color=line.get_color(), label=label)
     by_steps.plot([], [], ls=":", color="grey", label="placed and static (ManiSkill's success rule)")
-    by_steps.scatter(
-        [MANISKILL["env_steps"] / 1e6],
-        [100 * MANISKILL["success"]],
-        marker="*",
-        s=160,
-        color="k",
-        zorder=5,
-        label="ManiSkill3 PickCube speedrun: all of its 4 M env steps",
-    )
-    by_time.scatter(
-        [MANISKILL["train_s"]],
-        [100 * MANISKILL["success"]],
-        marker="*",
-        s=160,
-        color="k",
-        zorder=5,
-        label="ManiSkill3 PickCube speedrun: >= 95 % after ~80 s (RTX 4090)",
-    )
+    star = {"marker": "*", "s": 160, "color": "k", "zorder": 5}
+    steps_label = "ManiSkill3 PickCube speedrun: all of its 4 M env steps"
+    by_steps.scatter([MANISKILL["env_steps"] / 1e6], [100 * MANISKILL["success"]], label=steps_label, **star)
+    time_label = "ManiSkill3 PickCube speedrun: >= 95 % after ~80 s (RTX 4090)"
+    by_time.scatter([MANISKILL["train_s"]], [100 * MANISKILL["success"]], label=time_label, **star)
     by_steps.set_xlabel("env steps (M)")
     by_time.set_xlabel("seconds of training (evaluations and start-up excluded)")
     for ax in (by_steps, by_time):

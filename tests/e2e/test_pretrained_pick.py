@@ -9,19 +9,8 @@ from helpers import run_script
 def test_the_pretrained_pick_policy_brings_every_cube_to_its_goal_on_the_cpu(tmp_path):
     # 100 % of its 1000 H100 evaluation episodes and of 128 CPU ones (results/2026-12-25_h100_h200_pick/)
     checkpoint = os.path.join("pretrained", "franka_pick_snn_seed1", "model_999.pt")
-    p = run_script(
-        "play.py",
-        "--task",
-        "franka_pick_snn",
-        "--num_envs",
-        "4",
-        "--episodes",
-        "4",
-        "--checkpoint_path",
-        checkpoint,
-        "--no_progress",
-        log_dir=tmp_path,
-    )
+    flags = f"--task franka_pick_snn --num_envs 4 --episodes 4 --checkpoint_path {checkpoint} --no_progress"
+    p = run_script("play.py", *flags.split(), log_dir=tmp_path)
     assert p.returncode == 0, p.stderr[-3000:]
     with open(tmp_path / "play" / "pretrained_franka_pick_snn_seed1" / "eval_model_999_4ep.json") as f:
         result = json.load(f)
