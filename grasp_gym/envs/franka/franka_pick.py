@@ -35,10 +35,15 @@ class FrankaPick(FrankaGrasp):
         """Distance from the cube centre to the goal per env (m)."""
         return torch.linalg.norm(self.goal_pos - self.geo.cube_pos, dim=-1)
 
+    def placed(self) -> torch.Tensor:
+        """Per env: the cube centre within success.goal_tolerance of the goal, its grasp held success.hold_steps."""
+        success = self.cfg.success
+        return (self.goal_distance() < success.goal_tolerance) & (self.grasp_streak >= success.hold_steps)
+
     def check_termination(self) -> None:
         super().check_termination()  # the grasp streak of this decision first
         success = self.cfg.success
-        placed = (self.goal_distance() < success.goal_tolerance) & (self.grasp_streak >= success.hold_steps)
+        placed = self.placed()
         arm_speed = self.sim.qvel[:, self.arm_vadr].abs().amax(dim=-1)
         newly = placed & ~self.pick_success
         torch.where(newly, self.episode_length_buf, self.time_to_pick, out=self.time_to_pick)
@@ -73,9 +78,9 @@ class FrankaPick(FrankaGrasp):
         return (1.0 - torch.tanh(sharpness * self.goal_distance())) * self.geo.grasped.float()
 
     def _reward_static(self, sharpness: float) -> torch.Tensor:
-        """placed x (1 - tanh(sharpness * |arm joint speeds|)), ManiSkill3 PickCube's stillness reward: 1 with the
-        held cube within success.goal_tolerance of the goal and the arm at rest (s/rad)."""
-        placed = (self.goal_distance() < self.cfg.success.goal_tolerance) & self.geo.grasped
+        """placed x (1 - tanh(sharpness * |arm joint speeds|)), ManiSkill3 PickCube's stillness reward: 1 where a pick
+        succeeds (placed(), as check_termination, which runs first, counts it) with the arm at rest (s/rad)."""
+        placed = self.placed()
         speed = torch.linalg.norm(self.sim.qvel[:, self.arm_vadr], dim=-1)
         return (1.0 - torch.tanh(sharpness * speed)) * placed.float()
 

@@ -78,7 +78,8 @@ def test_the_stillness_term_pays_a_held_cube_at_the_goal_with_the_arm_at_rest(pi
     env = pick_env
     env.reset()
     assert "static" not in env.reward_functions  # scale 0 by default: neither computed nor logged
-    env.geo = dataclasses.replace(env.geo, grasped=torch.tensor([True, True, True, False]))
+    held = torch.tensor([True, True, True, False])
+    env.grasp_streak.copy_(torch.where(held, env.cfg.success.hold_steps, 0))  # grasps held as long as success asks
     env.goal_pos.copy_(env.geo.cube_pos)  # every cube at its goal ...
     env.goal_pos[2, 2] += 0.03  # ... but env 2's, 3 cm off (beyond the 2.5 cm tolerance); env 3's is not held
     qvel = env.sim.qvel.clone()
