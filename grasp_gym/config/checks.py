@@ -49,6 +49,10 @@ RANGES = {
     "train.actor.snn.timesteps": [(">=", 1)],
     "train.critic.snn.timesteps": [(">=", 1)],
 }
+# dotted path -> the least its lower end may be: the field is a [low, high] pair with low < high
+PAIRS = {
+    "train.actor.distribution_cfg.std_range": 0.0,
+}
 _COMPARE = {">": operator.gt, ">=": operator.ge, "<": operator.lt, "<=": operator.le}
 
 
@@ -71,7 +75,7 @@ def _walk(value, path: str):
 
 
 def _lookup(env_cfg, train_cfg, path: str):
-    """The value at a dotted RANGES path, or None where the config has no such field."""
+    """The value at a dotted RANGES or PAIRS path, or None where the config (or that config) has no such field."""
     node, parts = (train_cfg, path.split(".")[1:]) if path.startswith("train.") else (env_cfg, path.split("."))
     for part in parts:
         if node is None:
@@ -82,7 +86,7 @@ def _lookup(env_cfg, train_cfg, path: str):
 
 def check_numbers(env_cfg=None, train_cfg=None) -> None:
     """ValueError (one line, naming the field) for a non-finite number anywhere in the configs, or a number outside
-    its range in RANGES; either config may be None."""
+    its range in RANGES, or a PAIRS field that is not an ordered pair; either config may be None."""
     for root, cfg in (("", env_cfg), ("train", train_cfg)):
         if cfg is None:
             continue
@@ -90,8 +94,6 @@ def check_numbers(env_cfg=None, train_cfg=None) -> None:
             if not math.isfinite(number):
                 raise ValueError(f"{path} = {number}: config numbers must be finite")
     for path, rules in RANGES.items():
-        if (path.startswith("train.") and train_cfg is None) or (not path.startswith("train.") and env_cfg is None):
-            continue
         value = _lookup(env_cfg, train_cfg, path)
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             continue
@@ -99,3 +101,9 @@ def check_numbers(env_cfg=None, train_cfg=None) -> None:
             if not _COMPARE[op](value, bound):
                 wanted = " and ".join(f"{o} {b}" for o, b in rules)
                 raise ValueError(f"{path} = {value}: must be {wanted}")
+    for path, least in PAIRS.items():
+        value = _lookup(env_cfg, train_cfg, path)
+        if value is None:
+            continue
+        if not (isinstance(value, (list, tuple)) and len(value) == 2 and least <= value[0] < value[1]):
+            raise ValueError(f"{path} = {value}: must be [low, high] with {least} <= low < high")

@@ -121,6 +121,9 @@ class BaseTaskCfgPPO(BaseConfig):
             # results/2026-12-13_h200_gripvel_bug/)
             init_std = 0.5
             std_type = "scalar"
+            # [low, high] the learnt std is clamped to (rsl-rl's default); entropy can grow a std far past the +-1
+            # action clip, where sampled actions are bang-bang noise (results/2026-12-25_cpu_pick_static/)
+            std_range = [1e-6, 1e6]
 
     class critic:
         class_name = "MLPModel"

@@ -26,3 +26,13 @@ def test_number_checks_name_the_field():
     train_cfg.algorithm.learning_rate = 0.0
     with pytest.raises(ValueError, match=r"^train\.algorithm\.learning_rate = 0\.0: must be > 0 and <= 1$"):
         check_numbers(None, train_cfg)
+
+
+def test_pair_fields_must_be_ordered_pairs():
+    train_cfg = SmallPPO()
+    train_cfg.actor.distribution_cfg.std_range = [0.0, 0.5]
+    check_numbers(None, train_cfg)  # a lower end of 0 is rsl-rl's 1e-6
+    for bad in ([0.5, 0.2], [-0.1, 0.5], [0.5], 0.5):
+        train_cfg.actor.distribution_cfg.std_range = bad
+        with pytest.raises(ValueError, match=r"^train\.actor\.distribution_cfg\.std_range = .*: must be \[low, high\]"):
+            check_numbers(None, train_cfg)

@@ -3,6 +3,7 @@
 import inspect
 
 import pytest
+import torch
 from rsl_rl.algorithms import PPO
 from rsl_rl.models import MLPModel
 from rsl_rl.modules.distribution import GaussianDistribution
@@ -50,3 +51,20 @@ def test_runner_dict_builds_ppo():
     env = small_env()
     alg = PPO.construct_algorithm(env.get_observations(), env, d, "cpu")
     assert alg.learning_rate == 1e-3 and alg.num_mini_batches == 4
+
+
+def test_std_range_reaches_the_actors_distribution():
+    """train.actor.distribution_cfg.std_range clamps the learnt std: init_std 0.5 above a cap of 0.3 samples with
+    0.3 on every dim, and a std grown past the cap (as entropy grows it) stays at the cap."""
+    cfg = SmallPPO()
+    cfg.actor.distribution_cfg.std_range = [1e-6, 0.3]
+    d = train_cfg_to_runner_dict(cfg)
+    d["multi_gpu"] = None
+    env = small_env()
+    alg = PPO.construct_algorithm(env.get_observations(), env, d, "cpu")
+    with torch.no_grad():
+        alg.actor(env.get_observations(), stochastic_output=True)
+        assert alg.actor.output_std.flatten().tolist() == pytest.approx([0.3] * (env.num_envs * env.num_actions))
+        alg.actor.distribution.std_param.fill_(4.5)
+        alg.actor(env.get_observations(), stochastic_output=True)
+        assert float(alg.actor.output_std.max()) == pytest.approx(0.3)
