@@ -21,8 +21,12 @@
 #   LIMIT_S=360 bash .../sweep.sh pann1 franka_pick_ann 1000 1 -- --metric pick                                 (~300 s warm)
 #   then franka_pick_ann seeds 2, 3 and franka_lift_snn seeds 1-3 (-- --metric lift) in the next session.
 # Levers, each a flag away: the low goals that seeds 2 and 3 miss, -- --set rewards.lift.stop_at_goal=True; placed and
-# static (24.6 / 16.1 / 69.7 %), -- --set rewards.static.scale=4 (ManiSkill's stillness reward, off by default, at the goal
-# term's scale as ManiSkill weighs place and static alike).
+# static (24.6 / 16.1 / 69.7 %), whose cause is the rotation dims' std growing to 2.4-4.9 (results/2026-12-25_cpu_pick_static/:
+# their actions zeroed at the goal, 90-100 %): the std capped at 0.5, alone and with ManiSkill's stillness reward,
+#   -- --metric pick --set "train.actor.distribution_cfg.std_range=[1e-6, 0.5]"
+#   -- --metric pick --set "train.actor.distribution_cfg.std_range=[1e-6, 0.5]" --set rewards.static.scale=4.0
+# If the device gives the session's full 1800 s, run those two for seed 1 before pick2 and pick3 (each ~310 s warm,
+# ~570 s with the install): pick and placed and static both count, against seed 1's 100.0 / 24.6 % at 1000 iterations.
 # Leftover: benchmark.py --sections env --num_envs 8192 --repeats 5 for franka_grasp_snn_dr and franka_grasp_snn, one
 # after the other, each alone (issue 27's <= 10 %).
 # Then on the CPU: sweep-report per task.
