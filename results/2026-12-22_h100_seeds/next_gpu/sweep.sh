@@ -14,6 +14,12 @@
 # results/2026-12-25_h100_lcc15/); both settings are defaults since, so no --set is needed for them.
 # Run on 2026-12-25 (eleventh session): pick1 (H100, alone, install call), then the H100 was taken back; pick23 (H200,
 # seeds 2 + 3 at once, install call, LIMIT_S=515) (results/2026-12-25_h100_h200_pick/).
+# Before the next session's calls, after prepare (which empties .gpu/), on the CPU machine (~4 min, 2.3 MiB):
+#   python results/2026-12-22_h100_seeds/next_gpu/cuda_kernel_cache.py --out /tmp/wcc franka_pick_snn \
+#     franka_grasp_snn franka_grasp_snn_dr franka_pick_snn_dr franka_lift_snn && tar -C /tmp/wcc -cJf .gpu/warp_cuda_cache.txz 1.20.1
+# and the install call carries it beside the last part (carry [".gpu/partN", ".gpu/warp_cuda_cache.txz"]; if the
+# call is refused for size, PART_MIB=50 for prepare). env.sh unpacks it: Warp's CUDA kernels compiled on the CPU
+# machine. Untried on a GPU: the first run's env_build phase says whether they were found (cold 128-144 s).
 # Next (~1500 s of the session's 1800): issue 28's runs alone, as seed 1 ran (569 s with the cold compile: 216 s of
 # start-up, 244 s of training for 1000 iterations at 0.81 M env-steps/s; warm start-up was 34 s last session):
 #   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pick2 franka_pick_snn 1000 2 -- --metric pick  (~570 s)
