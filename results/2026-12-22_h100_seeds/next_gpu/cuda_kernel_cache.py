@@ -20,6 +20,7 @@ import os
 import sys
 import time
 
+import torch
 import warp as wp
 from warp._src import context as wpc
 
@@ -98,6 +99,8 @@ def main() -> int:
         env_cfg.env.num_envs = args.num_envs
         env = task_registry.make_env(task, env_cfg, "cpu", True)
         env.reset()
+        for _ in range(5):  # the step path beyond WarpSim's own warm-up (contacts, sensors, resets of done worlds)
+            env.step(torch.zeros(env.num_envs, env.num_actions, device=env.device))
         del env
         print(f"[cache] {task}: {time.perf_counter() - start:.0f} s, binaries so far {counts}")
     # the CPU objects are of no use to the GPU machine
