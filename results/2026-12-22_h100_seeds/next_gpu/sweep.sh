@@ -14,12 +14,14 @@
 # results/2026-12-25_h100_lcc15/); both settings are defaults since, so no --set is needed for them.
 # Run on 2026-12-25 (eleventh session): pick1 (H100, alone, install call), then the H100 was taken back; pick23 (H200,
 # seeds 2 + 3 at once, install call, LIMIT_S=515) (results/2026-12-25_h100_h200_pick/).
+# Run on 2026-12-25 (thirteenth session, H200 after four failed starts): pcap1 (install call, 543 s), pcap2
+# (LIMIT_S=370), pcap3 (LIMIT_S=380): the std cap, no fix (results/2026-12-25_h200_pick_std_cap/).
 # Before the next session's calls, after prepare (which empties .gpu/), on the CPU machine (~4 min, 2.3 MiB):
 #   python results/2026-12-22_h100_seeds/next_gpu/cuda_kernel_cache.py --out /tmp/wcc franka_pick_snn \
 #     franka_grasp_snn franka_grasp_snn_dr franka_pick_snn_dr franka_lift_snn && tar -C /tmp/wcc -cJf .gpu/warp_cuda_cache.txz 1.20.1
 # and the install call carries it beside the last part (carry [".gpu/partN", ".gpu/warp_cuda_cache.txz"]; if the
 # call is refused for size, PART_MIB=50 for prepare). env.sh unpacks it: Warp's CUDA kernels compiled on the CPU
-# machine. Untried on a GPU: the first run's env_build phase says whether they were found (cold 128-144 s).
+# machine. They were found on 2026-12-25: the cold env build took 11 s (128-144 s without), start-up 149 s (216-250 s).
 # Next (~1500 s of the session's 1800): issue 28's runs alone, as seed 1 ran (569 s with the cold compile: 216 s of
 # start-up, 244 s of training for 1000 iterations at 0.81 M env-steps/s; warm start-up was 34 s last session):
 #   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pick2 franka_pick_snn 1000 2 -- --metric pick  (~570 s)
@@ -27,12 +29,10 @@
 #   LIMIT_S=360 bash .../sweep.sh pann1 franka_pick_ann 1000 1 -- --metric pick                                 (~300 s warm)
 #   then franka_pick_ann seeds 2, 3 and franka_lift_snn seeds 1-3 (-- --metric lift) in the next session.
 # Levers, each a flag away: the low goals that seeds 2 and 3 miss, -- --set rewards.lift.stop_at_goal=True; placed and
-# static (24.6 / 16.1 / 69.7 %), whose cause is the rotation dims' std growing to 2.4-4.9 (results/2026-12-25_cpu_pick_static/:
-# their actions zeroed at the goal, 90-100 %): the std capped at 0.5, alone and with ManiSkill's stillness reward,
-#   -- --metric pick --set "train.actor.distribution_cfg.std_range=[1e-6, 0.5]"
-#   -- --metric pick --set "train.actor.distribution_cfg.std_range=[1e-6, 0.5]" --set rewards.static.scale=4.0
-# If the device gives the session's full 1800 s, run those two for seed 1 before pick2 and pick3 (each ~310 s warm,
-# ~570 s with the install): pick and placed and static both count, against seed 1's 100.0 / 24.6 % at 1000 iterations.
+# static (24.6 / 16.1 / 69.7 %), whose cause is the hand's rotation at the goal, which no reward term shapes
+# (results/2026-12-25_cpu_pick_static/; the std cap did not fix it: results/2026-12-25_h200_pick_std_cap/): ManiSkill's
+# stillness reward, after pick2 and pick3, against seed 1's 100.0 / 24.6 % at 1000 iterations (~310 s warm):
+#   LIMIT_S=360 bash .../sweep.sh pstatic1 franka_pick_snn 1000 1 -- --metric pick --set rewards.static.scale=4.0
 # Leftover: benchmark.py --sections env --num_envs 8192 --repeats 5 for franka_grasp_snn_dr and franka_grasp_snn, one
 # after the other, each alone (issue 27's <= 10 %).
 # Then on the CPU: sweep-report per task.
