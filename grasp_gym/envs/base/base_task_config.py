@@ -122,7 +122,9 @@ class BaseTaskCfgPPO(BaseConfig):
             init_std = 0.5
             std_type = "scalar"
             # [low, high] the learnt std is clamped to (rsl-rl's default); entropy can grow a std far past the +-1
-            # action clip, where sampled actions are bang-bang noise (results/2026-12-25_cpu_pick_static/)
+            # action clip, where sampled actions are bang-bang noise (results/2026-12-25_cpu_pick_static/). A clamp
+            # passes no gradient: a cap at init_std freezes every dim that once grew
+            # (results/2026-12-25_h200_pick_std_cap/)
             std_range = [1e-6, 1e6]
 
     class critic:
