@@ -20,7 +20,7 @@ def evaluate_settings(args) -> list:
     rows = []
     for name in args.settings:
         env_cfg, train_cfg = configs_for(args, trains=False)
-        apply_overrides(env_cfg, None, setting_overrides(name))
+        apply_overrides(env_cfg, None, setting_overrides(name, env_cfg))
         evaluation_settings(env_cfg)
         env = task_registry.make_env(args.task, env_cfg, args.sim_device)
         for checkpoint in args.checkpoints:
@@ -30,7 +30,9 @@ def evaluate_settings(args) -> list:
             row = robustness_row(env, policy, checkpoint, name, args.episodes)
             rows.append(row)
             share = "-" if row["lift_share"] is None else f"{100 * row['lift_share']:.1f} %"
-            print(f"[robustness] {name}: {checkpoint}: grasp {100 * row['grasp_rate']:.1f} %, lift {share}", flush=True)
+            pick = f", pick {100 * row['pick_rate']:.1f} %" if "pick_rate" in row else ""
+            line = f"grasp {100 * row['grasp_rate']:.1f} %, lift ({row['lift_by']}) {share}{pick}"
+            print(f"[robustness] {name}: {checkpoint}: {line}", flush=True)
     return rows
 
 

@@ -35,6 +35,10 @@ class FrankaPickCfg(FrankaGraspCfg):
             "goal_pos": ([0.3, -0.3, 0.0], [0.8, 0.3, 0.4]),
         }
 
+    class noise(FrankaGraspCfg.noise):  # off, as the grasp task's
+        class noise_scales(FrankaGraspCfg.noise.noise_scales):
+            goal_delta = 0.002  # goal - cube, in place of the cube's position: its noise where noise is on
+
     class rewards(FrankaGraspCfg.rewards):
         class lift(FrankaGraspCfg.rewards.lift):  # grasped x the cube's rise, saturating at success.lift_height
             scale = 2.0

@@ -3,12 +3,13 @@ scene as it is."""
 
 from grasp_gym.config import apply_overrides
 from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspDrCfg
+from grasp_gym.envs.franka.franka_pick_config import FrankaPickCfg, FrankaPickDrCfg
 from grasp_gym.lab.robustness import SETTINGS, setting_overrides
 
 
-def _dr_cfg_at(setting):
-    cfg = FrankaGraspDrCfg()
-    apply_overrides(cfg, None, setting_overrides(setting))
+def _dr_cfg_at(setting, cfg_class=FrankaGraspDrCfg):
+    cfg = cfg_class()
+    apply_overrides(cfg, None, setting_overrides(setting, cfg))
     return cfg
 
 
@@ -31,3 +32,13 @@ def test_nominal_is_the_scene_and_all_at_once_combines_the_hardest():
     assert hardest.noise.add_noise and hardest.noise.noise_scales.cube_pos == 0.005
     assert hardest.noise.noise_scales.delta == 0.005
     assert list(SETTINGS)[0] == "nominal" and len(SETTINGS) == 8
+
+
+def test_the_noise_reaches_every_term_of_the_cubes_position_the_task_observes():
+    # the grasp tasks observe no goal: their noise setting names no goal_delta (it would be an unknown field there)
+    assert not any("goal_delta" in item for item in setting_overrides("noise_5mm", FrankaGraspDrCfg()))
+    for cfg_class in (FrankaPickCfg, FrankaPickDrCfg):  # the pick tasks see the cube through goal - cube too
+        scales = _dr_cfg_at("noise_5mm", cfg_class).noise.noise_scales
+        assert (scales.cube_pos, scales.delta, scales.goal_delta) == (0.005, 0.005, 0.005)
+        assert scales.grip_pos == 0.002  # the grip's own noise stays the task's
+    assert not _dr_cfg_at("edge_4cm", FrankaPickCfg).noise.add_noise
