@@ -22,12 +22,14 @@
 # and the install call carries it beside the last part (carry [".gpu/partN", ".gpu/warp_cuda_cache.txz"]; if the
 # call is refused for size, PART_MIB=50 for prepare). env.sh unpacks it: Warp's CUDA kernels compiled on the CPU
 # machine. They were found on 2026-12-25: the cold env build took 11 s (128-144 s without), start-up 149 s (216-250 s).
-# Next (~1500 s of the session's 1800): issue 28's runs alone, as seed 1 ran (569 s with the cold compile: 216 s of
-# start-up, 244 s of training for 1000 iterations at 0.81 M env-steps/s; warm start-up was 34 s last session):
-#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pick2 franka_pick_snn 1000 2 -- --metric pick  (~570 s)
-#   LIMIT_S=360 bash .../sweep.sh pick3 franka_pick_snn 1000 3 -- --metric pick                                 (~310 s warm)
+# Next (~1500 s of the session's 1800): issue 28's runs alone on an H100, the default task (the 2026-12-25 H200 runs
+# with the kernel cache: 543 s for the install call and 1000 iterations, 318-367 s warm):
+#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pick2 franka_pick_snn 1000 2 -- --metric pick  (~550 s)
+#   LIMIT_S=370 bash .../sweep.sh pick3 franka_pick_snn 1000 3 -- --metric pick                                 (~330 s warm)
 #   LIMIT_S=360 bash .../sweep.sh pann1 franka_pick_ann 1000 1 -- --metric pick                                 (~300 s warm)
 #   then franka_pick_ann seeds 2, 3 and franka_lift_snn seeds 1-3 (-- --metric lift) in the next session.
+# Issue 27: franka_pick_snn_dr seeds 1-3 (-- --metric pick), then on the CPU its held-out rows beside the nominal ones
+# of results/2026-12-25_cpu_pick_robustness/ (the command there, with --task franka_pick_snn_dr).
 # Levers, each a flag away: the low goals that seeds 2 and 3 miss, -- --set rewards.lift.stop_at_goal=True; placed and
 # static (24.6 / 16.1 / 69.7 %), whose cause is the hand's rotation at the goal, which no reward term shapes
 # (results/2026-12-25_cpu_pick_static/; the std cap did not fix it: results/2026-12-25_h200_pick_std_cap/): ManiSkill's
