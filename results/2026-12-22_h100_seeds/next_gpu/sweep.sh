@@ -35,8 +35,9 @@
 # (results/2026-12-25_cpu_pick_static/; the std cap did not fix it: results/2026-12-25_h200_pick_std_cap/): ManiSkill's
 # stillness reward, after pick2 and pick3, against seed 1's 100.0 / 24.6 % at 1000 iterations (~310 s warm):
 #   LIMIT_S=360 bash .../sweep.sh pstatic1 franka_pick_snn 1000 1 -- --metric pick --set rewards.static.scale=4.0
-# Leftover: benchmark.py --sections env --num_envs 8192 --repeats 5 for franka_grasp_snn_dr and franka_grasp_snn, one
-# after the other, each alone (issue 27's <= 10 %).
+# Leftover: issue 27's <= 10 %, benchmark.py --sections env --num_envs 8192 --repeats 5 for franka_grasp_snn and
+# franka_grasp_snn_dr, one after the other, each alone, and the cost: bash results/2026-12-22_h100_seeds/next_gpu/bench_dr.sh
+# (then tar -C $OUT -czf $OUT/bench_dr.tgz bench_franka_grasp_snn bench_franka_grasp_snn_dr bench_dr.json).
 # Then on the CPU: sweep-report per task.
 # Every run's checkpoint comes back in NAME.tgz (speedrun/*.pt), for play.py --geometry on the CPU.
 # LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s, and each run's
