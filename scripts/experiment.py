@@ -30,7 +30,13 @@ RUN_FLAGS = [
     {"name": "--parallel", "type": int, "default": 1, "help": "training runs at once on the device"},
     {"name": "--num_envs", "type": int, "default": None},
     {"name": "--eval_episodes", "type": int, "default": 1000},
-    {"name": "--set", "dest": "overrides", "action": "append", "default": [], "help": "passed to train.py"},
+    {
+        "name": "--set",
+        "dest": "overrides",
+        "action": "append",
+        "default": [],
+        "help": "passed to train.py; to play.py too, but train.*, domain_rand.ramp_* and init_state.pre_grasp.*",
+    },
     {"name": "--out", "default": None, "help": "results folder (default: a new one under the log root)"},
     {"name": "--force", "action": "store_true", "help": "replace runs of the same task and seed in --out"},
 ]

@@ -9,13 +9,12 @@ import shlex
 import torch
 
 from grasp_gym.cli import checkpoint_to_load, configs_for, run_command
+from grasp_gym.config.play_variant import evaluation_overrides
 from grasp_gym.paths import log_root
 from grasp_gym.registry import task_registry
 from grasp_gym.rl.distributed import configure_distributed
 from grasp_gym.rl.run_folder import new_run_dir
 from grasp_gym.seeding import rank_seed, set_seed
-
-TRAINING_ONLY = ("train.", "domain_rand.ramp_")  # --set items that the closing play command leaves out
 
 
 def train(args) -> str | None:
@@ -63,7 +62,7 @@ def next_steps(args, model_path: str) -> str:
     if str(args.sim_device).startswith("cpu") and torch.cuda.is_available():
         command.append("--sim_device=cpu")
     # the train config and a ramp are training's: play evaluates the task's full ranges (its play variant)
-    command += [f"--set {shlex.quote(item)}" for item in args.overrides if not item.startswith(TRAINING_ONLY)]
+    command += [f"--set {shlex.quote(item)}" for item in evaluation_overrides(args.overrides)]
     return f"[train] done: the policy is {model_path}\n[train] next, evaluate it: {' '.join(command)}"
 
 

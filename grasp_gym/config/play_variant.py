@@ -5,6 +5,13 @@ from __future__ import annotations
 from grasp_gym.config.fields import fresh_copy
 
 PLAY_NUM_ENVS = 1000  # worlds of an evaluation on a GPU; on the CPU env.cpu_num_envs caps it (device_defaults.py)
+# --set items of a training that its evaluation leaves out: the train config, and what evaluation_settings fixes
+TRAINING_ONLY = ("train.", "domain_rand.ramp_", "init_state.pre_grasp.")
+
+
+def evaluation_overrides(items) -> list:
+    """The --set items of a training that apply to the evaluation of its policy (the task as trained)."""
+    return [item for item in items if not item.startswith(TRAINING_ONLY)]
 
 
 def evaluation_settings(env_cfg) -> None:

@@ -15,6 +15,7 @@ import tempfile
 import time
 
 from grasp_gym import GRASP_GYM_ROOT_DIR
+from grasp_gym.config.play_variant import evaluation_overrides
 from grasp_gym.lab.card import card_name
 from grasp_gym.lab.provenance import git_commit
 from grasp_gym.lab.run_logs import scalar_rows, write_csv
@@ -151,7 +152,8 @@ def collect(args, task, seed, run_name):
 
 
 def evaluate_all(args, collected: dict, concurrent: int) -> dict:
-    """play.py's evaluator on every collected run, args.parallel at once; eval.json + meta.json beside the copies.
+    """play.py's evaluator on every collected run, args.parallel at once, with the runs' --set items that apply to an
+    evaluation; eval.json + meta.json beside the copies.
 
     Returns the run folders whose evaluation succeeded, keyed by (task, seed)."""
     card = card_name()
@@ -171,6 +173,8 @@ def evaluate_all(args, collected: dict, concurrent: int) -> dict:
                 "--no_progress",
                 "--curve",
             ]  # every checkpoint: success vs env steps of the deterministic policy
+            for item in evaluation_overrides(args.overrides):  # the task as trained, evaluated as play.py does
+                play += ["--set", item]
             procs.append((task, seed, run_dir, out, checkpoint, subprocess.Popen(play)))
         for task, seed, run_dir, out, checkpoint, proc in procs:
             if proc.wait() != 0:

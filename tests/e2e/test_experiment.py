@@ -65,6 +65,8 @@ def test_run_trains_evaluates_and_reports_two_configs(tmp_path):
         "2",
         "--out",
         str(results),
+        "--set",
+        "env.episode_length_s=3.0",  # the training's and, as trained, the evaluation's (10 s by default)
     ]
     p = run_script("experiment.py", *cmd, log_dir=logs, timeout=900)
     assert p.returncode == 0, p.stderr[-3000:]
@@ -73,10 +75,12 @@ def test_run_trains_evaluates_and_reports_two_configs(tmp_path):
         assert len(os.listdir(logs / task)) == 1  # the measured run only: warm-ups wrote to a throwaway folder
         run = results / "runs" / f"{task}_seed1"
         with open(run / "eval.json") as f:
-            assert json.load(f)["episodes"] == 4
+            evaluation = json.load(f)
+        assert evaluation["episodes"] == 4 and evaluation["episode_length_s"] == 3.0
         with open(run / "meta.json") as f:
             meta = json.load(f)
         assert meta["concurrent_runs"] == 2 and meta["checkpoint"] == "model_0.pt" and meta["card"] == "cpu"
+        assert meta["overrides"] == ["env.episode_length_s=3.0"]
         with open(run / "scalars.csv") as f:
             rows = list(csv.DictReader(f))
         assert [r["env_steps"] for r in rows] == ["96"]  # 4 envs x 24 steps per env in the one iteration

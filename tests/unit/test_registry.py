@@ -7,7 +7,7 @@ import pytest
 import yaml
 from small_configs import ChildCfg, SmallPPO, small_env
 
-from grasp_gym.config.play_variant import PLAY_NUM_ENVS
+from grasp_gym.config.play_variant import PLAY_NUM_ENVS, evaluation_overrides
 from grasp_gym.envs.base.base_task_config import BaseTaskCfg, BaseTaskCfgPPO
 from grasp_gym.envs.franka.franka_grasp_config import FrankaGraspDrCfg
 from grasp_gym.envs.franka.franka_reach import FrankaReach
@@ -148,6 +148,12 @@ def test_only_the_pick_tasks_start_with_the_cube_in_the_air():
     held = {name for name, grid_z in heights.items() if grid_z != [0.0]}
     assert held == {"franka_pick_snn", "franka_pick_ann", "franka_pick_snn_dr"}
     assert heights["franka_pick_snn"] == [0.0, 0.08, 0.16]
+
+
+def test_an_evaluation_takes_the_trainings_set_items_but_those_the_play_variant_fixes():
+    items = ["env.episode_length_s=3.0", "train.algorithm.gamma=0.9", "domain_rand.ramp_from=0.5"]
+    items += ["init_state.pre_grasp.share=0.5", "rewards.static.scale=4.0", "init_state.goal_region.z=[0.1, 0.2]"]
+    assert evaluation_overrides(items) == [items[0], items[4], items[5]]
 
 
 def test_play_gets_the_play_variant_of_the_env_config():
