@@ -61,7 +61,8 @@ def next_steps(args, model_path: str) -> str:
     command = ["python", "scripts/play.py", f"--task={args.task}", f"--checkpoint_path={shlex.quote(model_path)}"]
     if str(args.sim_device).startswith("cpu") and torch.cuda.is_available():
         command.append("--sim_device=cpu")
-    # the train config and a ramp are training's: play evaluates the task's full ranges (its play variant)
+    # the train config, a ramp and pre-grasp starts are training's: play evaluates the task's full ranges from its own
+    # start (its play variant)
     command += [f"--set {shlex.quote(item)}" for item in evaluation_overrides(args.overrides)]
     return f"[train] done: the policy is {model_path}\n[train] next, evaluate it: {' '.join(command)}"
 

@@ -7,7 +7,8 @@ CPU, the same module, in the same state, is compiled with NVRTC for sm_ARCH, wit
 would use. Both formats are built: Warp loads PTX where the driver is at least as new as its NVRTC (13.4 in
 warp-lang 1.20.1) and CUBIN where it is older. The GPU machine then finds them in its cache (WARP_CACHE_PATH=DIR),
 where the module hashes match. Kernels that only CUDA code paths launch are not covered; they compile there as
-before. Whether the GPU machine finds them is measured there: speedrun.py's env_build phase (128-144 s cold).
+before. Whether the GPU machine finds them is measured there: speedrun.py's env_build phase (128-144 s cold; 11.0 s
+with this cache on a fresh H200 on 2026-12-25, results/2026-12-25_h200_pick_std_cap/).
 
     python results/2026-12-22_h100_seeds/next_gpu/cuda_kernel_cache.py --out DIR [--arch 90] TASK...
     (on the GPU machine: export WARP_CACHE_PATH=DIR before the run)
