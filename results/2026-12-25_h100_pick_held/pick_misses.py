@@ -1,6 +1,6 @@
 """How far a pick policy's misses are from their goals (one episode per env, real simulator, env and policy as
 grasp_gym/cli/play.py builds them, from the task's own start): per episode the goal's height, the closest the held
-cube came to it and where it ends. Takes play.py's flags. Writes OUT/pick_misses.json.
+cube came to it and where it ends (distance, and cube - goal). Takes play.py's flags. Writes OUT/pick_misses.json.
 A probe kept with its page, not a tool.
 """
 
@@ -28,6 +28,7 @@ def play_one_episode(env, policy) -> dict:
         alive = torch.ones(n, dtype=torch.bool, device=env.device)
         least = torch.full((n,), float("inf"), device=env.device)
         final = torch.zeros(n, device=env.device)
+        final_offset = torch.zeros(n, 3, device=env.device)  # cube - goal at the last decision alive
         grasped = torch.zeros(n, device=env.device)
         picked = torch.zeros(n, dtype=torch.bool, device=env.device)
         for _ in range(steps):
@@ -37,12 +38,14 @@ def play_one_episode(env, policy) -> dict:
             held = env.geo.grasped & alive
             least = torch.where(held, torch.minimum(least, d), least)
             final = torch.where(alive, d, final)
+            final_offset = torch.where(alive[:, None], env.geo.cube_pos - env.goal_pos, final_offset)
             grasped += held.float()
             picked |= env.pick_success & alive
     return {
         "goal_height": goal_height.tolist(),
         "least_held_distance": least.cpu().tolist(),
         "final_distance": final.cpu().tolist(),
+        "final_cube_minus_goal": final_offset.cpu().tolist(),
         "grasped_share": (grasped / steps).cpu().tolist(),
         "picked": picked.cpu().tolist(),
     }
