@@ -22,22 +22,23 @@
 # and the install call carries it beside the last part (carry [".gpu/partN", ".gpu/warp_cuda_cache.txz"]; if the
 # call is refused for size, PART_MIB=50 for prepare). env.sh unpacks it: Warp's CUDA kernels compiled on the CPU
 # machine. They were found on 2026-12-25: the cold env build took 11 s (128-144 s without), start-up 149 s (216-250 s).
-# Next (~1500 s of the session's 1800): issue 28's runs alone on an H100, the default task (the 2026-12-25 H200 runs
-# with the kernel cache: 543 s for the install call and 1000 iterations, 318-367 s warm):
-#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pick2 franka_pick_snn 1000 2 -- --metric pick  (~550 s)
-#   LIMIT_S=370 bash .../sweep.sh pick3 franka_pick_snn 1000 3 -- --metric pick                                 (~330 s warm)
-#   LIMIT_S=360 bash .../sweep.sh pann1 franka_pick_ann 1000 1 -- --metric pick                                 (~300 s warm)
-#   then franka_pick_ann seeds 2, 3 and franka_lift_snn seeds 1-3 (-- --metric lift) in the next session.
-# Issue 27: franka_pick_snn_dr seeds 1-3 (-- --metric pick), then on the CPU its held-out rows beside the nominal ones
-# of results/2026-12-25_cpu_pick_robustness/ (the command there, with --task franka_pick_snn_dr).
+# Run on 2026-12-25 (fourteenth session, H100): pick2 (install call, 416 s), pick3 (340 s), pann1 (297 s), bench_dr.sh +
+# pann2 (394 s), lift1 (LIMIT_S=205) (results/2026-12-25_h100_pick_alone/, benchmarks/2026-12-25_h100-80gb-hbm3_domain_rand.md).
+# Next (~1350 s of the session's 1800): issue 28's last runs alone on an H100, then issue 27's pick DR task:
+#   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pann3 franka_pick_ann 1000 3 -- --metric pick   (~420 s)
+#   LIMIT_S=160 bash .../sweep.sh lift2 franka_lift_snn 400 2 -- --metric lift && \
+#     LIMIT_S=160 bash .../sweep.sh lift3 franka_lift_snn 400 3 -- --metric lift       (one call, ~330 s; lift1: 100 % from it. 99)
+#   LIMIT_S=560 bash .../sweep.sh pdr franka_pick_snn_dr 1000 1 2 3 -- --metric pick      (three at once: issue 27 asks no
+#     card of its own per run; the deadline stops them near 0.28 M env-steps/s each, ~120 M env steps, past the nominal
+#     task's 95 % at 69-88 M)
+# Issue 27: then on the CPU the pick DR seeds' held-out rows beside the nominal ones of results/2026-12-25_cpu_pick_robustness/
+# (the command there, with --task franka_pick_snn_dr).
 # Levers, each a flag away: the low goals that seeds 2 and 3 miss, -- --set rewards.lift.stop_at_goal=True; placed and
-# static (24.6 / 16.1 / 69.7 %), whose cause is the hand's rotation at the goal, which no reward term shapes
+# static (24.6 / 3.1 / 7.7 % alone on the H100), whose cause is the hand's rotation at the goal, which no reward term shapes
 # (results/2026-12-25_cpu_pick_static/; the std cap did not fix it: results/2026-12-25_h200_pick_std_cap/): ManiSkill's
-# stillness reward, after pick2 and pick3, against seed 1's 100.0 / 24.6 % at 1000 iterations (~310 s warm):
+# stillness reward, against seed 1's 100.0 / 24.6 % at 1000 iterations (~310 s warm):
 #   LIMIT_S=360 bash .../sweep.sh pstatic1 franka_pick_snn 1000 1 -- --metric pick --set rewards.static.scale=4.0
-# Leftover: issue 27's <= 10 %, benchmark.py --sections env --num_envs 8192 --repeats 5 for franka_grasp_snn and
-# franka_grasp_snn_dr, one after the other, each alone, and the cost: bash results/2026-12-22_h100_seeds/next_gpu/bench_dr.sh
-# (then tar -C $OUT -czf $OUT/bench_dr.tgz bench_franka_grasp_snn bench_franka_grasp_snn_dr bench_dr.json).
+# Issue 27's <= 10 % was measured on 2026-12-25 (3.6 %); bash results/2026-12-22_h100_seeds/next_gpu/bench_dr.sh repeats it.
 # Then on the CPU: sweep-report per task.
 # Every run's checkpoint comes back in NAME.tgz (speedrun/*.pt), for play.py --geometry on the CPU.
 # LIMIT_S (default: what is left of 575 s after the install) bounds the sweep inside the call's 600 s, and each run's
