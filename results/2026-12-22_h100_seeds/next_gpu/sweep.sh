@@ -24,15 +24,21 @@
 # machine. They were found on 2026-12-25: the cold env build took 11 s (128-144 s without), start-up 149 s (216-250 s).
 # Run on 2026-12-25 (fourteenth session, H100): pick2 (install call, 416 s), pick3 (340 s), pann1 (297 s), bench_dr.sh +
 # pann2 (394 s), lift1 (LIMIT_S=205) (results/2026-12-25_h100_pick_alone/, benchmarks/2026-12-25_h100-80gb-hbm3_domain_rand.md).
-# Next (~1350 s of the session's 1800): issue 28's last runs alone on an H100, then issue 27's pick DR task:
+# Next (~1500 s of the session's 1800): issue 28's last runs alone on an H100, then issue 27's pick DR task:
 #   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pann3 franka_pick_ann 1000 3 -- --metric pick   (~420 s)
-#   LIMIT_S=160 bash .../sweep.sh lift2 franka_lift_snn 400 2 -- --metric lift && \
-#     LIMIT_S=160 bash .../sweep.sh lift3 franka_lift_snn 400 3 -- --metric lift       (one call, ~330 s; lift1: 100 % from it. 99)
+#   for s in 2 3; do LIMIT_S=120 bash .../sweep.sh lift$s franka_lift_snn 200 $s -- --metric lift; done  (one call, ~240 s;
+#     lift1: 100 % from it. 99)
+# Issue 29's first goal at today's defaults (the README's grasp speedrun is of 2026-12-15, before the pre-grasp starts;
+# lift1 grasped and lifted 93.2 % at it. 49, 10 s): franka_grasp_snn seeds 1-3 alone, 200 iterations, evaluated every
+# 10, two calls (~120 s a run warm):
+#   for s in 1 2; do LIMIT_S=130 bash .../sweep.sh grasp$s franka_grasp_snn 200 $s -- --metric grasp --chunk 10; done
+#   LIMIT_S=130 bash .../sweep.sh grasp3 franka_grasp_snn 200 3 -- --metric grasp --chunk 10   (or with the pdr call)
 #   LIMIT_S=560 bash .../sweep.sh pdr franka_pick_snn_dr 1000 1 2 3 -- --metric pick      (three at once: issue 27 asks no
 #     card of its own per run; the deadline stops them near 0.28 M env-steps/s each, ~120 M env steps, past the nominal
 #     task's 95 % at 69-88 M)
-# Issue 27: then on the CPU the pick DR seeds' held-out rows beside the nominal ones of results/2026-12-25_cpu_pick_robustness/
-# (the command there, with --task franka_pick_snn_dr).
+# Issue 27: then on the CPU the pick DR seeds' held-out rows beside the nominal ones (seed 1 in
+# results/2026-12-25_cpu_pick_robustness/, seeds 2 and 3 trained to 1000 iterations in results/2026-12-25_h100_pick_alone/;
+# the command there, with --task franka_pick_snn_dr).
 # Levers, each a flag away: the low goals that seeds 2 and 3 miss, -- --set rewards.lift.stop_at_goal=True; placed and
 # static (24.6 / 3.1 / 7.7 % alone on the H100), whose cause is the hand's rotation at the goal, which no reward term shapes
 # (results/2026-12-25_cpu_pick_static/; the std cap did not fix it: results/2026-12-25_h200_pick_std_cap/): ManiSkill's
