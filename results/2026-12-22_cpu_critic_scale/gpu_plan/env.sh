@@ -7,6 +7,20 @@ if [ -f .gpu/warp_cuda_cache.txz ] && [ ! -d /tmp/warp-cache ]; then
   mkdir -p /tmp/warp-cache && tar -C /tmp/warp-cache -xJf .gpu/warp_cuda_cache.txz
 fi
 [ -d /tmp/warp-cache ] && export WARP_CACHE_PATH=/tmp/warp-cache
+# bytecode, as a user's pip install has it: prepare's take installs with --no-compile, and where PYTHONDONTWRITEBYTECODE
+# is set (it is on the CPU machine) no import writes any, so each process compiles warp, mujoco_warp, rsl-rl and
+# tensordict from source (2-core CPU: 7.4-9.2 s against 6.1-6.3 s for their imports with torch). Once per machine; the
+# line it prints says whether the GPU machine wrote any
+# (torch's own folder too, where the machine's install left it without)
+if [ -f /tmp/gpu-site/.complete ] && [ ! -f /tmp/gpu-site/.compiled ]; then
+  torch_dir=$(python3 -c 'import os, torch; print(os.path.dirname(torch.__file__))')
+  echo "[env] dont_write_bytecode=$(python3 -c 'import sys; print(sys.flags.dont_write_bytecode)')," \
+    ".pyc before: gpu-site $(find /tmp/gpu-site -name '*.pyc' | wc -l), torch $(find "$torch_dir" -name '*.pyc' | wc -l)"
+  start=$(date +%s)
+  python3 -m compileall -q -j 0 /tmp/gpu-site > /dev/null 2>&1
+  [ -w "$torch_dir" ] && python3 -m compileall -q -j 0 "$torch_dir" > /dev/null 2>&1
+  echo "[env] compiled in $(( $(date +%s) - start )) s"; touch /tmp/gpu-site/.compiled
+fi
 # run NAME SEED ITERATIONS [speedrun flags...]: one speedrun, its JSON under /tmp/gpujobs/NAME/, its log in logs/
 run() {
   local name=$1 seed=$2 its=$3; shift 3

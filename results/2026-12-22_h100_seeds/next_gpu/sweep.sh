@@ -24,6 +24,8 @@
 # machine. They were found on 2026-12-25: the cold env build took 11 s (128-144 s without), start-up 149 s (216-250 s).
 # Run on 2026-12-25 (fourteenth session, H100): pick2 (install call, 416 s), pick3 (340 s), pann1 (297 s), bench_dr.sh +
 # pann2 (394 s), lift1 (LIMIT_S=205) (results/2026-12-25_h100_pick_alone/, benchmarks/2026-12-25_h100-80gb-hbm3_domain_rand.md).
+# From the next session on env.sh compiles the packages' bytecode once per machine, as a user's pip install has it
+# (issue 29: the warm imports took 14.1-15.8 s of a 27-40 s start-up); compare import_* against 2026-12-25's runs.
 # Next (~1500 s of the session's 1800): issue 28's last runs alone on an H100, then issue 27's pick DR task:
 #   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pann3 franka_pick_ann 1000 3 -- --metric pick   (~420 s)
 #   for s in 2 3; do LIMIT_S=120 bash .../sweep.sh lift$s franka_lift_snn 200 $s -- --metric lift; done  (one call, ~240 s;
