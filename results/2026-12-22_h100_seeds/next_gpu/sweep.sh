@@ -30,14 +30,14 @@
 #   INSTALL=1 bash results/2026-12-22_h100_seeds/next_gpu/sweep.sh pann3 franka_pick_ann 1000 3 -- --metric pick   (~420 s)
 #   for s in 2 3; do LIMIT_S=120 bash .../sweep.sh lift$s franka_lift_snn 200 $s -- --metric lift; done  (one call, ~240 s;
 #     lift1: 100 % from it. 99)
-# Issue 29's first goal at today's defaults (the README's grasp speedrun is of 2026-12-15, before the pre-grasp starts;
-# lift1 grasped and lifted 93.2 % at it. 49, 10 s): franka_grasp_snn seeds 1-3 alone, 200 iterations, evaluated every
-# 10, two calls (~120 s a run warm):
-#   for s in 1 2; do LIMIT_S=130 bash .../sweep.sh grasp$s franka_grasp_snn 200 $s -- --metric grasp --chunk 10; done
-#   LIMIT_S=130 bash .../sweep.sh grasp3 franka_grasp_snn 200 3 -- --metric grasp --chunk 10   (or with the pdr call)
 #   LIMIT_S=560 bash .../sweep.sh pdr franka_pick_snn_dr 1000 1 2 3 -- --metric pick      (three at once: issue 27 asks no
 #     card of its own per run; the deadline stops them near 0.28 M env-steps/s each, ~120 M env steps, past the nominal
 #     task's 95 % at 69-88 M)
+# Then, with what is left, issue 29's first goal at today's defaults (the README's grasp speedrun is of 2026-12-15,
+# before the pre-grasp starts; lift1 grasped and lifted 93.2 % at it. 49, 10 s): franka_grasp_snn seeds 1-3 alone,
+# 200 iterations, evaluated every 10, two calls (~120 s a run warm):
+#   for s in 1 2; do LIMIT_S=130 bash .../sweep.sh grasp$s franka_grasp_snn 200 $s -- --metric grasp --chunk 10; done
+#   LIMIT_S=130 bash .../sweep.sh grasp3 franka_grasp_snn 200 3 -- --metric grasp --chunk 10
 # Issue 27: then on the CPU the pick DR seeds' held-out rows beside the nominal ones (seed 1 in
 # results/2026-12-25_cpu_pick_robustness/, seeds 2 and 3 trained to 1000 iterations in results/2026-12-25_h100_pick_alone/;
 # the command there, with --task franka_pick_snn_dr).
