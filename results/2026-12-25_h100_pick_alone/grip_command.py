@@ -2,8 +2,8 @@
 grasp_gym/cli/play.py builds them, from the task's own start): per episode the median gripper action over the
 decisions with both pads on the cube (-1 closes fully), how far the grip rose along the cube in the 20 decisions
 after the pads first both touched (a slip) and the cube's rise then, the longest grasp streak and whether the grasp
-succeeded; over all decisions with both pads on the cube, the share the grasp flag does not count and the opening
-there.
+succeeded; over all decisions with both pads on the cube, the share the grasp flag does not count, and the opening
+and the cube's rise there.
 Takes play.py's flags. Writes OUT/grip_command.json. A probe kept with its page, not a tool.
 """
 
@@ -48,14 +48,18 @@ def per_episode(rec: dict, hold_steps: int) -> list:
 
 
 def touching_not_grasped(rec: dict) -> dict:
-    """Over all decisions with both pads on the cube: the share the grasp flag does not count, and the finger
-    opening (m) at those, median."""
+    """Over all decisions with both pads on the cube: the share the grasp flag does not count, and at those the
+    finger opening (m, median), the share with the cube more than 2 cm above its rest and its rise (m, median)."""
     both = (rec["left"] > 0.5) & (rec["right"] > 0.5)
     missed = both & (rec["grasped"] < 0.5)
+    if not missed.any():
+        return {"touching_decisions": int(both.sum()), "touching_not_grasped_share": 0.0 if both.any() else None}
     return {
         "touching_decisions": int(both.sum()),
-        "touching_not_grasped_share": float(missed.sum() / both.sum()) if both.any() else None,
-        "opening_there_median": float(rec["opening"][missed].median()) if missed.any() else None,
+        "touching_not_grasped_share": float(missed.sum() / both.sum()),
+        "opening_there_median": float(rec["opening"][missed].median()),
+        "risen_2cm_there_share": float((rec["rise"][missed] > 0.02).float().mean()),
+        "rise_there_median": float(rec["rise"][missed].median()),
     }
 
 
